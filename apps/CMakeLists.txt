@@ -1,0 +1,9 @@
+add_library(simulation simulation.cc)
+target_link_libraries(simulation PUBLIC io problems sph OpenMP::OpenMP_CXX)
+
+add_executable(impact impact.cc)
+target_link_libraries(impact PRIVATE simulation io)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(impact PRIVATE CLI11::CLI11)
+endif()
+set_target_properties(impact PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

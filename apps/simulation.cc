@@ -1,0 +1,139 @@
+/**
+ * @file apps/simulation.cc
+ * @brief The run loop (see simulation.h).
+ */
+#include "apps/simulation.h"
+
+#include "io/output.h"
+#include "io/progress.h"
+#include "problems/builders.h"
+#include "problems/observables.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+namespace app {
+
+namespace fs = std::filesystem;
+
+template <int dim>
+Simulation<dim>::Simulation(const problems::Scene& scene, std::string effective_prm)
+    : scene_(scene), effective_prm_(std::move(effective_prm)) {
+  system_ = std::make_unique<sph::ParticleSystem<dim>>(
+      scene_.materials, scene_.sph, problems::build_walls<dim>(scene_),
+      problems::build_particles<dim>(scene_));
+}
+
+template <int dim>
+void Simulation<dim>::fill_summary(long steps, double t, double wall_s, double pairs) {
+  const auto now = system_->totals();
+  summary_.scene = scene_.name;
+  summary_.variant = scene_.variant;
+  summary_.method = problems::to_string(scene_.method);
+  summary_.dim = dim;
+  summary_.steps = steps;
+  summary_.end_time = t;
+  summary_.wall_s = wall_s;
+  summary_.threads = omp_get_max_threads();
+  summary_.particles = system_->n_real();
+  summary_.pair_interactions_per_s = wall_s > 0 ? pairs / wall_s : 0.0;
+  summary_.mass_rel = std::abs(now.mass - initial_.mass) / initial_.mass;
+  summary_.momentum_rel = initial_.momentum_scale > 0
+                              ? (now.momentum - initial_.momentum).norm() / initial_.momentum_scale
+                              : (now.momentum - initial_.momentum).norm();
+  const double e0 = std::abs(initial_.total());
+  summary_.energy_rel = e0 > 0 ? std::abs(now.total() - initial_.total()) / e0 : 0.0;
+  summary_.observables = problems::measure<dim>(scene_, system_->particles());
+}
+
+template <int dim>
+void Simulation<dim>::run() {
+  if (scene_.threads > 0) omp_set_num_threads(scene_.threads);
+  fs::create_directories(scene_.output_dir);
+  if (!effective_prm_.empty())
+    io::write_atomically((fs::path(scene_.output_dir) / "parameters.prm").string(), effective_prm_);
+  const std::string summary_path = (fs::path(scene_.output_dir) / "summary.json").string();
+
+  const auto start = std::chrono::steady_clock::now();
+  auto wall = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  io::FrameWriter writer(scene_.output_dir, scene_.name + (scene_.variant.empty() ? "" : "_" + scene_.variant));
+  io::Progress progress(scene_.quiet, scene_.end_time);
+
+  double t = 0;
+  long step = 0;
+  double pairs = 0;
+  long last_frame = -1;
+  auto frame = [&] {
+    if (scene_.write_frames && last_frame != step) {
+      writer.write(*system_, t, step);
+      last_frame = step;
+    }
+  };
+
+  system_->initialise();
+  initial_ = system_->totals();
+  frame();
+  sph::TimeStepVote vote{0, "start", -1};
+  try {
+    system_->check_finite();
+    while (t < scene_.end_time * (1 - 1e-12) && step < scene_.max_steps) {
+      vote = system_->stable_time_step();
+      const double dt = std::min(vote.dt, scene_.end_time - t);
+      system_->advance(dt);
+      t += dt;
+      ++step;
+      pairs += double(system_->pair_interactions());
+      system_->check_finite();
+      if (scene_.frame_interval > 0 && step % scene_.frame_interval == 0) frame();
+      progress.update(step, t, dt, vote.reason + " @" + std::to_string(vote.index),
+                      system_->n_real());
+    }
+  } catch (const sph::StateError& e) {
+    progress.finish();
+    std::ostringstream msg;
+    msg << "step " << step + 1 << ", t = " << t << " s: " << e.what();
+    frame(); // the last state, for inspection
+    fill_summary(step, t, wall(), pairs);
+    summary_.status = "error: " + msg.str();
+    io::write_summary(summary_path, summary_);
+    throw RunError(msg.str());
+  }
+  progress.update(step, t, vote.dt, vote.reason, system_->n_real(), true);
+  progress.finish();
+  frame();
+  fill_summary(step, t, wall(), pairs);
+  io::write_summary(summary_path, summary_);
+}
+
+io::RunSummary run_scene(const problems::Scene& scene, const std::string& effective_prm) {
+  switch (scene.dim) {
+  case 1: {
+    Simulation<1> sim(scene, effective_prm);
+    sim.run();
+    return sim.summary();
+  }
+  case 2: {
+    Simulation<2> sim(scene, effective_prm);
+    sim.run();
+    return sim.summary();
+  }
+  default: {
+    Simulation<3> sim(scene, effective_prm);
+    sim.run();
+    return sim.summary();
+  }
+  }
+}
+
+template class Simulation<1>;
+template class Simulation<2>;
+template class Simulation<3>;
+
+} // namespace app

@@ -1,0 +1,156 @@
+/**
+ * @file io/output.cc
+ * @brief ParaView output (see output.h).
+ */
+#include "io/output.h"
+
+#include "materials/tensor.h"
+
+#include <deal.II/base/data_out_base.h>
+
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace io {
+
+namespace fs = std::filesystem;
+
+void write_atomically(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << content;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+FrameWriter::FrameWriter(std::string dir, std::string basename)
+    : dir_(std::move(dir)), basename_(std::move(basename)) {
+  fs::create_directories(fs::path(dir_) / "frames");
+}
+
+namespace {
+
+vtkNew<vtkDoubleArray> scalar_array(const char* name, std::size_t n) {
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(1);
+  a->SetNumberOfTuples(vtkIdType(n));
+  return a;
+}
+
+} // namespace
+
+template <int dim>
+void FrameWriter::write(const sph::ParticleSystem<dim>& system, double time, long step) {
+  const auto& p = system.particles();
+  const std::size_t n = system.n_real();
+
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(vtkIdType(n));
+  vtkNew<vtkCellArray> verts;
+  for (std::size_t i = 0; i < n; ++i) {
+    double xyz[3] = {0, 0, 0};
+    for (int d = 0; d < dim; ++d) xyz[d] = p.x[i][d];
+    points->SetPoint(vtkIdType(i), xyz);
+    const vtkIdType id = vtkIdType(i);
+    verts->InsertNextCell(1, &id);
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetVerts(verts);
+
+  auto rho = scalar_array("density_kg_per_m3", n);
+  auto pres = scalar_array("pressure_Pa", n);
+  auto vm = scalar_array("von_mises_Pa", n);
+  auto eps = scalar_array("plastic_strain", n);
+  auto e = scalar_array("internal_energy_J_per_kg", n);
+  auto h = scalar_array("smoothing_length_m", n);
+  auto temp = scalar_array("temperature_K", n);
+  vtkNew<vtkDoubleArray> vel;
+  vel->SetName("velocity_m_per_s");
+  vel->SetNumberOfComponents(3);
+  vel->SetNumberOfTuples(vtkIdType(n));
+  vtkNew<vtkDoubleArray> dev;
+  dev->SetName("deviatoric_stress_Pa");
+  dev->SetNumberOfComponents(9);
+  dev->SetNumberOfTuples(vtkIdType(n));
+  vtkNew<vtkIntArray> mat;
+  mat->SetName("material");
+  mat->SetNumberOfTuples(vtkIdType(n));
+  vtkNew<vtkIntArray> origin;
+  origin->SetName("origin_element");
+  origin->SetNumberOfTuples(vtkIdType(n));
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const vtkIdType k = vtkIdType(i);
+    rho->SetValue(k, p.rho[i]);
+    pres->SetValue(k, p.p[i]);
+    vm->SetValue(k, materials::von_mises(p.s[i]));
+    eps->SetValue(k, p.eps_p[i]);
+    e->SetValue(k, p.e[i]);
+    h->SetValue(k, p.h[i]);
+    temp->SetValue(k, p.T[i]);
+    double vv[3] = {0, 0, 0};
+    for (int d = 0; d < dim; ++d) vv[d] = p.v[i][d];
+    vel->SetTuple(k, vv);
+    double ss[9];
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) ss[3 * a + b] = p.s[i](a, b);
+    dev->SetTuple(k, ss);
+    mat->SetValue(k, p.material[i]);
+    origin->SetValue(k, p.origin[i]);
+  }
+  auto* pd = poly->GetPointData();
+  for (vtkDataArray* a : {static_cast<vtkDataArray*>(rho), static_cast<vtkDataArray*>(pres),
+                          static_cast<vtkDataArray*>(vel), static_cast<vtkDataArray*>(dev),
+                          static_cast<vtkDataArray*>(vm), static_cast<vtkDataArray*>(eps),
+                          static_cast<vtkDataArray*>(e), static_cast<vtkDataArray*>(h),
+                          static_cast<vtkDataArray*>(temp), static_cast<vtkDataArray*>(mat),
+                          static_cast<vtkDataArray*>(origin)})
+    pd->AddArray(a);
+
+  std::ostringstream name;
+  name << "frames/particles_" << std::setw(6) << std::setfill('0') << records_.size() << ".vtp";
+  const fs::path final_path = fs::path(dir_) / name.str();
+  const std::string tmp = final_path.string() + ".tmp";
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetFileName(tmp.c_str());
+  writer->SetInputData(poly);
+  writer->SetDataModeToBinary();
+  writer->SetCompressorTypeToZLib();
+  if (writer->Write() != 1) throw std::runtime_error("VTK could not write " + tmp);
+  fs::rename(tmp, final_path);
+  (void)step;
+
+  records_.emplace_back(time, name.str());
+  write_series();
+}
+
+void FrameWriter::write_series() const {
+  std::ostringstream out;
+  dealii::DataOutBase::write_pvd_record(out, records_);
+  write_atomically((fs::path(dir_) / (basename_ + ".pvd")).string(), out.str());
+}
+
+template void FrameWriter::write<1>(const sph::ParticleSystem<1>&, double, long);
+template void FrameWriter::write<2>(const sph::ParticleSystem<2>&, double, long);
+template void FrameWriter::write<3>(const sph::ParticleSystem<3>&, double, long);
+
+} // namespace io

@@ -1,0 +1,395 @@
+/**
+ * @file io/parameters.cc
+ * @brief Declaring, reading and validating scene files (see parameters.h).
+ *
+ * The number of materials, bodies and walls is itself a parameter, so the file is read twice: once
+ * leniently for the counts, then strictly with every section declared.
+ */
+#include "io/parameters.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace io {
+
+using dealii::ParameterHandler;
+namespace Patterns = dealii::Patterns;
+
+namespace {
+
+const char* method_names = "sph";
+const char* eos_names = "mie_gruneisen|ideal_gas|stiffened_gas|linear";
+const char* strength_names = "none|elastic_perfectly_plastic|johnson_cook";
+
+Patterns::List doubles(unsigned min_len = 1, unsigned max_len = 3) {
+  return Patterns::List(Patterns::Double(), min_len, max_len, ",");
+}
+
+void declare_counts(ParameterHandler& ph) {
+  ph.declare_entry("Scene", "unnamed", Patterns::Anything(), "scene name (taylor_plate, ...)");
+  ph.declare_entry("Variant", "", Patterns::Anything(), "variant of the scene (sph, asph, fem, ...)");
+  ph.declare_entry("Dimension", "2", Patterns::Integer(1, 3), "spatial dimension; 2D is planar");
+  ph.declare_entry("Method", "sph", Patterns::Selection(method_names), "solver of the scene");
+  ph.declare_entry("Number of materials", "1", Patterns::Integer(1, 16));
+  ph.declare_entry("Number of bodies", "1", Patterns::Integer(0, 64));
+  ph.declare_entry("Number of walls", "0", Patterns::Integer(0, 6));
+}
+
+void declare_material(ParameterHandler& ph) {
+  ph.declare_entry("Name", "material", Patterns::Anything());
+  ph.declare_entry("Density", "1000", Patterns::Double(1e-12), "initial density [kg/m^3]");
+  ph.declare_entry("Equation of state", "mie_gruneisen", Patterns::Selection(eos_names));
+  ph.enter_subsection("Mie-Gruneisen");
+  ph.declare_entry("Reference density", "0", Patterns::Double(0),
+                   "rho0 [kg/m^3]; 0 takes the material's Density");
+  ph.declare_entry("c0", "3630", Patterns::Double(0), "bulk sound speed [m/s]");
+  ph.declare_entry("s", "1.8", Patterns::Double(0, 10), "slope of the us-up Hugoniot");
+  ph.declare_entry("Gamma0", "1.81", Patterns::Double(0, 10), "Grueneisen coefficient");
+  ph.leave_subsection();
+  ph.enter_subsection("Ideal gas");
+  ph.declare_entry("gamma", "1.4", Patterns::Double(1.0 + 1e-12, 10));
+  ph.leave_subsection();
+  ph.enter_subsection("Stiffened gas");
+  ph.declare_entry("gamma", "4.4", Patterns::Double(1.0 + 1e-12, 100));
+  ph.declare_entry("p_inf", "6e8", Patterns::Double(0), "[Pa]");
+  ph.leave_subsection();
+  ph.enter_subsection("Linear");
+  ph.declare_entry("c0", "1500", Patterns::Double(0), "[m/s]");
+  ph.leave_subsection();
+  ph.declare_entry("Strength", "none", Patterns::Selection(strength_names));
+  ph.declare_entry("Shear modulus", "0", Patterns::Double(0), "[Pa]");
+  ph.declare_entry("Yield stress", "0", Patterns::Double(0), "elastic-perfectly plastic [Pa]");
+  ph.enter_subsection("Johnson-Cook");
+  ph.declare_entry("A", "175e6", Patterns::Double(0), "[Pa]");
+  ph.declare_entry("B", "380e6", Patterns::Double(0), "[Pa]");
+  ph.declare_entry("n", "0.32", Patterns::Double(0, 10));
+  ph.declare_entry("C", "0.06", Patterns::Double(0, 10));
+  ph.declare_entry("m", "0.55", Patterns::Double(0, 10));
+  ph.declare_entry("Reference temperature", "294", Patterns::Double(0), "[K]");
+  ph.declare_entry("Melting temperature", "1811", Patterns::Double(0), "[K]");
+  ph.declare_entry("Reference strain rate", "1", Patterns::Double(1e-300), "[1/s]");
+  ph.leave_subsection();
+  ph.declare_entry("Specific heat", "0", Patterns::Double(0), "c_p [J/(kg K)]; 0: no heating");
+  ph.declare_entry("Taylor-Quinney coefficient", "0.9", Patterns::Double(0, 1));
+  ph.declare_entry("Initial temperature", "294", Patterns::Double(0), "[K]");
+}
+
+void declare_body(ParameterHandler& ph) {
+  ph.declare_entry("Shape", "block", Patterns::Selection("block|disc_rings"));
+  ph.declare_entry("Material", "1", Patterns::Integer(1, 16), "1-based material number");
+  ph.declare_entry("Lower corner", "0, 0", doubles(), "block: corner [m]");
+  ph.declare_entry("Size", "1, 1", doubles(), "block: edge lengths [m]");
+  ph.declare_entry("Particles", "10, 10", Patterns::List(Patterns::Integer(1, 100000), 1, 3, ","),
+                   "block: particles along each axis");
+  ph.declare_entry("Centre", "0, 0", doubles(), "disc: centre [m]");
+  ph.declare_entry("Radius", "0", Patterns::Double(0), "disc: radius [m]");
+  ph.declare_entry("Spacing", "0", Patterns::Double(0), "disc: ring spacing [m]");
+  ph.declare_entry("Velocity", "0, 0", doubles(), "initial velocity [m/s]");
+  ph.declare_entry("Specific internal energy", "0", Patterns::Double(), "[J/kg]");
+}
+
+void declare_wall(ParameterHandler& ph) {
+  ph.declare_entry("Point", "0, 0", doubles(), "a point of the wall plane [m]");
+  ph.declare_entry("Normal", "0, 1", doubles(), "normal pointing into the material");
+}
+
+struct Counts {
+  int materials = 1, bodies = 1, walls = 0;
+};
+
+void declare_all(ParameterHandler& ph, const Counts& n) {
+  declare_counts(ph);
+  ph.enter_subsection("Time");
+  ph.declare_entry("End time", "1e-4", Patterns::Double(0), "[s]");
+  ph.declare_entry("CFL", "0.3", Patterns::Double(1e-3, 1.0), "Courant number");
+  ph.declare_entry("Maximum steps", "10000000", Patterns::Integer(1));
+  ph.leave_subsection();
+  ph.enter_subsection("Output");
+  ph.declare_entry("Directory", "", Patterns::Anything(),
+                   "run directory; empty: output/<Scene>_<Variant>");
+  ph.declare_entry("Frame interval", "100", Patterns::Integer(0),
+                   "steps between frames; 0 writes the first and the last only");
+  ph.declare_entry("Write frames", "true", Patterns::Bool());
+  ph.leave_subsection();
+  ph.enter_subsection("SPH");
+  ph.declare_entry("Smoothing length factor", "1.2", Patterns::Double(0.5, 4.0),
+                   "h = factor x initial particle spacing");
+  ph.declare_entry("Viscosity alpha", "1", Patterns::Double(0, 10));
+  ph.declare_entry("Viscosity beta", "1", Patterns::Double(0, 10));
+  ph.declare_entry("Variable smoothing length", "true", Patterns::Bool(), "evolve h by Eq. (11)");
+  ph.leave_subsection();
+  for (int k = 1; k <= n.materials; ++k) {
+    ph.enter_subsection("Material " + std::to_string(k));
+    declare_material(ph);
+    ph.leave_subsection();
+  }
+  for (int k = 1; k <= n.bodies; ++k) {
+    ph.enter_subsection("Body " + std::to_string(k));
+    declare_body(ph);
+    ph.leave_subsection();
+  }
+  for (int k = 1; k <= n.walls; ++k) {
+    ph.enter_subsection("Wall " + std::to_string(k));
+    declare_wall(ph);
+    ph.leave_subsection();
+  }
+}
+
+/// The message of a deal.II exception, without its backtrace.
+std::string message_of(const dealii::ExceptionBase& e) {
+  std::ostringstream out;
+  e.print_info(out);
+  std::string s = out.str();
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+/// Apply one "A/B/Key=value" override; throws ParameterError naming it.
+void apply_override(ParameterHandler& ph, const std::string& item) {
+  const auto eq = item.find('=');
+  if (eq == std::string::npos)
+    throw ParameterError("--set " + item + ": expected Section/Key=value");
+  const std::string path = item.substr(0, eq), value = item.substr(eq + 1);
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string part; std::getline(ss, part, '/');) parts.push_back(part);
+  if (parts.empty()) throw ParameterError("--set " + item + ": empty key");
+  try {
+    for (std::size_t k = 0; k + 1 < parts.size(); ++k) ph.enter_subsection(parts[k]);
+    ph.set(parts.back(), value);
+    for (std::size_t k = 0; k + 1 < parts.size(); ++k) ph.leave_subsection();
+  } catch (const dealii::ExceptionBase& e) {
+    throw ParameterError("--set " + item + ": " + message_of(e));
+  }
+}
+
+void parse(ParameterHandler& ph, const std::string& file, bool lenient) {
+  try {
+    ph.parse_input(file, "", lenient, false);
+  } catch (const dealii::ExceptionBase& e) {
+    throw ParameterError(file + ": " + message_of(e));
+  }
+}
+
+std::vector<double> get_doubles(ParameterHandler& ph, const std::string& key) {
+  std::vector<double> out;
+  for (const auto& s : dealii::Utilities::split_string_list(ph.get(key), ','))
+    out.push_back(dealii::Utilities::string_to_double(s));
+  return out;
+}
+
+std::vector<int> get_ints(ParameterHandler& ph, const std::string& key) {
+  std::vector<int> out;
+  for (const auto& s : dealii::Utilities::split_string_list(ph.get(key), ','))
+    out.push_back(dealii::Utilities::string_to_int(s));
+  return out;
+}
+
+class Reader {
+public:
+  Reader(ParameterHandler& ph, std::string file) : ph_(ph), file_(std::move(file)) {}
+
+  void require_length(const std::string& section, const std::string& key, std::size_t got,
+                      int dim) const {
+    if (got != std::size_t(dim))
+      throw ParameterError(file_ + ": " + section + "/" + key + " has " + std::to_string(got) +
+                           " components, but Dimension = " + std::to_string(dim));
+  }
+
+  materials::Material material(int k) {
+    materials::Material m;
+    const std::string sec = "Material " + std::to_string(k);
+    ph_.enter_subsection(sec);
+    m.name = ph_.get("Name");
+    m.density = ph_.get_double("Density");
+    const std::string eos = ph_.get("Equation of state");
+    if (eos == "mie_gruneisen") {
+      ph_.enter_subsection("Mie-Gruneisen");
+      const double rho0 = ph_.get_double("Reference density");
+      m.eos = std::make_shared<materials::MieGruneisen>(rho0 > 0 ? rho0 : m.density,
+                                                        ph_.get_double("c0"), ph_.get_double("s"),
+                                                        ph_.get_double("Gamma0"));
+      ph_.leave_subsection();
+    } else if (eos == "ideal_gas") {
+      ph_.enter_subsection("Ideal gas");
+      m.eos = std::make_shared<materials::IdealGas>(ph_.get_double("gamma"), m.density);
+      ph_.leave_subsection();
+    } else if (eos == "stiffened_gas") {
+      ph_.enter_subsection("Stiffened gas");
+      m.eos = std::make_shared<materials::StiffenedGas>(ph_.get_double("gamma"),
+                                                        ph_.get_double("p_inf"), m.density);
+      ph_.leave_subsection();
+    } else {
+      ph_.enter_subsection("Linear");
+      m.eos = std::make_shared<materials::LinearEos>(m.density, ph_.get_double("c0"));
+      ph_.leave_subsection();
+    }
+    const std::string strength = ph_.get("Strength");
+    const double g = ph_.get_double("Shear modulus");
+    if (strength != "none" && !(g > 0))
+      throw ParameterError(file_ + ": " + sec + "/Shear modulus must be > 0 with Strength = " +
+                           strength);
+    if (strength == "none") {
+      m.strength = std::make_shared<materials::NoStrength>();
+    } else if (strength == "elastic_perfectly_plastic") {
+      m.strength =
+          std::make_shared<materials::ElasticPerfectlyPlastic>(g, ph_.get_double("Yield stress"));
+    } else {
+      ph_.enter_subsection("Johnson-Cook");
+      materials::JohnsonCook::Parameters jc{g,
+                                            ph_.get_double("A"),
+                                            ph_.get_double("B"),
+                                            ph_.get_double("n"),
+                                            ph_.get_double("C"),
+                                            ph_.get_double("m"),
+                                            ph_.get_double("Reference temperature"),
+                                            ph_.get_double("Melting temperature"),
+                                            ph_.get_double("Reference strain rate")};
+      ph_.leave_subsection();
+      if (!(jc.T_melt > jc.T_ref))
+        throw ParameterError(file_ + ": " + sec +
+                             "/Johnson-Cook/Melting temperature must exceed Reference temperature");
+      m.strength = std::make_shared<materials::JohnsonCook>(jc);
+    }
+    m.specific_heat = ph_.get_double("Specific heat");
+    m.taylor_quinney = ph_.get_double("Taylor-Quinney coefficient");
+    m.initial_temperature = ph_.get_double("Initial temperature");
+    ph_.leave_subsection();
+    return m;
+  }
+
+  problems::BodySpec body(int k, int dim, int n_materials) {
+    problems::BodySpec b;
+    const std::string sec = "Body " + std::to_string(k);
+    ph_.enter_subsection(sec);
+    b.shape = ph_.get("Shape") == "block" ? problems::BodySpec::Shape::block
+                                          : problems::BodySpec::Shape::disc_rings;
+    b.material = ph_.get_integer("Material") - 1;
+    if (b.material >= n_materials)
+      throw ParameterError(file_ + ": " + sec + "/Material = " + std::to_string(b.material + 1) +
+                           ", but Number of materials = " + std::to_string(n_materials));
+    b.velocity = get_doubles(ph_, "Velocity");
+    require_length(sec, "Velocity", b.velocity.size(), dim);
+    b.internal_energy = ph_.get_double("Specific internal energy");
+    if (b.shape == problems::BodySpec::Shape::block) {
+      b.lower_corner = get_doubles(ph_, "Lower corner");
+      b.size = get_doubles(ph_, "Size");
+      b.counts = get_ints(ph_, "Particles");
+      require_length(sec, "Lower corner", b.lower_corner.size(), dim);
+      require_length(sec, "Size", b.size.size(), dim);
+      require_length(sec, "Particles", b.counts.size(), dim);
+      for (double s : b.size)
+        if (!(s > 0)) throw ParameterError(file_ + ": " + sec + "/Size must be positive");
+    } else {
+      if (dim != 2) throw ParameterError(file_ + ": " + sec + "/Shape = disc_rings needs Dimension = 2");
+      b.centre = get_doubles(ph_, "Centre");
+      require_length(sec, "Centre", b.centre.size(), dim);
+      b.radius = ph_.get_double("Radius");
+      b.spacing = ph_.get_double("Spacing");
+      if (!(b.radius > 0) || !(b.spacing > 0) || b.spacing > b.radius)
+        throw ParameterError(file_ + ": " + sec +
+                             "/Radius and Spacing must be positive, with Spacing <= Radius");
+    }
+    ph_.leave_subsection();
+    return b;
+  }
+
+  problems::WallSpec wall(int k, int dim) {
+    problems::WallSpec w;
+    const std::string sec = "Wall " + std::to_string(k);
+    ph_.enter_subsection(sec);
+    w.point = get_doubles(ph_, "Point");
+    w.normal = get_doubles(ph_, "Normal");
+    require_length(sec, "Point", w.point.size(), dim);
+    require_length(sec, "Normal", w.normal.size(), dim);
+    double norm2 = 0;
+    for (double c : w.normal) norm2 += c * c;
+    if (!(norm2 > 0)) throw ParameterError(file_ + ": " + sec + "/Normal must not be zero");
+    ph_.leave_subsection();
+    return w;
+  }
+
+private:
+  ParameterHandler& ph_;
+  std::string file_;
+};
+
+} // namespace
+
+problems::Scene read_scene(const std::string& file, const std::vector<std::string>& overrides,
+                           std::string* effective) {
+  if (!std::filesystem::is_regular_file(file))
+    throw ParameterError(file + ": no such scene file");
+
+  // pass 1: the counts, ignoring everything else
+  Counts n;
+  {
+    ParameterHandler ph;
+    declare_counts(ph);
+    parse(ph, file, true);
+    for (const auto& o : overrides)
+      if (o.find('/') == std::string::npos) apply_override(ph, o);
+    n.materials = int(ph.get_integer("Number of materials"));
+    n.bodies = int(ph.get_integer("Number of bodies"));
+    n.walls = int(ph.get_integer("Number of walls"));
+  }
+
+  // pass 2: everything, strictly
+  ParameterHandler ph;
+  declare_all(ph, n);
+  parse(ph, file, false);
+  for (const auto& o : overrides) apply_override(ph, o);
+
+  problems::Scene sc;
+  sc.file = file;
+  sc.name = ph.get("Scene");
+  sc.variant = ph.get("Variant");
+  sc.dim = int(ph.get_integer("Dimension"));
+  sc.method = problems::Method::sph;
+
+  ph.enter_subsection("Time");
+  sc.end_time = ph.get_double("End time");
+  sc.sph.cfl = ph.get_double("CFL");
+  sc.max_steps = ph.get_integer("Maximum steps");
+  ph.leave_subsection();
+
+  ph.enter_subsection("Output");
+  sc.output_dir = ph.get("Directory");
+  if (sc.output_dir.empty())
+    sc.output_dir = "output/" + sc.name + (sc.variant.empty() ? "" : "_" + sc.variant);
+  sc.frame_interval = ph.get_integer("Frame interval");
+  sc.write_frames = ph.get_bool("Write frames");
+  ph.leave_subsection();
+
+  ph.enter_subsection("SPH");
+  sc.smoothing_factor = ph.get_double("Smoothing length factor");
+  sc.sph.alpha = ph.get_double("Viscosity alpha");
+  sc.sph.beta = ph.get_double("Viscosity beta");
+  sc.sph.variable_h = ph.get_bool("Variable smoothing length");
+  ph.leave_subsection();
+
+  Reader reader(ph, file);
+  for (int k = 1; k <= n.materials; ++k) sc.materials.push_back(reader.material(k));
+  for (int k = 1; k <= n.bodies; ++k) sc.bodies.push_back(reader.body(k, sc.dim, n.materials));
+  for (int k = 1; k <= n.walls; ++k) sc.walls.push_back(reader.wall(k, sc.dim));
+
+  if (effective) {
+    std::ostringstream out;
+    ph.print_parameters(out, ParameterHandler::PRM);
+    *effective = out.str();
+  }
+  return sc;
+}
+
+std::string describe_parameters() {
+  ParameterHandler ph;
+  declare_all(ph, Counts{1, 1, 1});
+  std::ostringstream out;
+  ph.print_parameters(out, ParameterHandler::PRM);
+  return out.str();
+}
+
+} // namespace io

@@ -1,0 +1,32 @@
+/**
+ * @file io/progress.cc
+ * @brief Progress line (see progress.h); redrawn at most four times a second.
+ */
+#include "io/progress.h"
+
+#include <cstdio>
+
+namespace io {
+
+Progress::Progress(bool quiet, double end_time)
+    : quiet_(quiet), end_time_(end_time), start_(std::chrono::steady_clock::now()), last_(start_) {}
+
+void Progress::update(long step, double t, double dt, const std::string& reason,
+                      std::size_t particles, bool force) {
+  if (quiet_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (!force && now - last_ < std::chrono::milliseconds(250)) return;
+  last_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double eta = t > 0 ? elapsed * (end_time_ - t) / t : 0.0;
+  std::fprintf(stderr, "\rstep %8ld  t %.4e s  dt %.3e s (%s)  particles %zu  ETA %6.1f s   ", step,
+               t, dt, reason.c_str(), particles, eta > 0 ? eta : 0.0);
+  std::fflush(stderr);
+  printed_ = true;
+}
+
+void Progress::finish() {
+  if (!quiet_ && printed_) std::fprintf(stderr, "\n");
+}
+
+} // namespace io

@@ -1,0 +1,38 @@
+/**
+ * @file io/summary.cc
+ * @brief summary.json (see summary.h).
+ */
+#include "io/summary.h"
+
+#include "io/output.h"
+
+#include <nlohmann/json.hpp>
+
+namespace io {
+
+std::string to_json(const RunSummary& s) {
+  nlohmann::ordered_json j;
+  j["scene"] = s.scene;
+  j["variant"] = s.variant;
+  j["method"] = s.method;
+  j["dim"] = s.dim;
+  j["status"] = s.status;
+  j["run"] = {{"steps", s.steps},
+              {"end_time_s", s.end_time},
+              {"wall_s", s.wall_s},
+              {"threads", s.threads},
+              {"particles", s.particles},
+              {"pair_interactions_per_s", s.pair_interactions_per_s}};
+  j["conservation"] = {
+      {"mass_rel", s.mass_rel}, {"momentum_rel", s.momentum_rel}, {"energy_rel", s.energy_rel}};
+  nlohmann::ordered_json obs = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : s.observables) obs[k] = v;
+  j["observables"] = obs;
+  return j.dump(2) + "\n";
+}
+
+void write_summary(const std::string& path, const RunSummary& s) {
+  write_atomically(path, to_json(s));
+}
+
+} // namespace io

@@ -1,0 +1,29 @@
+/**
+ * @file io/summary.h
+ * @brief DIR/summary.json: what a run measured (nlohmann-json), in the shape every scene keeps.
+ */
+#pragma once
+
+#include "problems/observables.h"
+
+#include <string>
+
+namespace io {
+
+struct RunSummary {
+  std::string scene, variant, method;
+  int dim = 2;
+  long steps = 0;
+  double end_time = 0, wall_s = 0;
+  int threads = 1;
+  std::size_t particles = 0;
+  double pair_interactions_per_s = 0;
+  double mass_rel = 0, momentum_rel = 0, energy_rel = 0;
+  std::string status = "completed"; ///< or the error that stopped the run
+  problems::Observables observables;
+};
+
+std::string to_json(const RunSummary& s);
+void write_summary(const std::string& path, const RunSummary& s);
+
+} // namespace io

@@ -1,0 +1,96 @@
+/**
+ * @file materials/eos.h
+ * @brief Equations of state: pressure and sound speed from density and specific internal energy.
+ *
+ * Point functions with no hidden storage. A non-physical input (rho <= 0, a non-finite rho or e, a
+ * compression beyond the Hugoniot's singularity) throws materials::NonPhysicalState; the caller adds
+ * which particle or element, step and time.
+ */
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace materials {
+
+/// Thrown for a state an EOS or strength model cannot evaluate.
+class NonPhysicalState : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Pressure p [Pa] and adiabatic sound speed c [m/s].
+struct EosState {
+  double p;
+  double c;
+};
+
+class EquationOfState {
+public:
+  virtual ~EquationOfState() = default;
+  /// p(rho, e) and c = sqrt(dp/drho|_e + p / rho^2 dp/de|_rho); c is floored at zero.
+  virtual EosState evaluate(double rho, double e) const = 0;
+  /// Reference (zero-pressure) density, used to start bodies at rest in equilibrium.
+  virtual double reference_density() const = 0;
+  virtual std::string name() const = 0;
+};
+
+/// Ideal gas, p = (gamma - 1) rho e.
+class IdealGas final : public EquationOfState {
+public:
+  IdealGas(double gamma, double rho_ref);
+  EosState evaluate(double rho, double e) const override;
+  double reference_density() const override { return rho_ref_; }
+  std::string name() const override { return "ideal_gas"; }
+
+private:
+  double gamma_, rho_ref_;
+};
+
+/// Stiffened gas, p = (gamma - 1) rho e - gamma p_inf; with gamma = 1 + Gamma it is the linear
+/// "acoustic" solid for verification: c^2 = gamma (p + p_inf) / rho.
+class StiffenedGas final : public EquationOfState {
+public:
+  StiffenedGas(double gamma, double p_inf, double rho_ref);
+  EosState evaluate(double rho, double e) const override;
+  double reference_density() const override { return rho_ref_; }
+  std::string name() const override { return "stiffened_gas"; }
+
+private:
+  double gamma_, p_inf_, rho_ref_;
+};
+
+/// Linear (Tait-like, energy independent) EOS, p = c0^2 (rho - rho0), c = c0.
+class LinearEos final : public EquationOfState {
+public:
+  LinearEos(double rho0, double c0);
+  EosState evaluate(double rho, double e) const override;
+  double reference_density() const override { return rho0_; }
+  std::string name() const override { return "linear"; }
+
+private:
+  double rho0_, c0_;
+};
+
+/**
+ * Mie–Grüneisen on a linear us–up Hugoniot (us = c0 + s up), the constant-Gamma form of
+ * Liu & Liu and PySPH: with mu = rho/rho0 - 1,
+ *   p_H = rho0 c0^2 mu (1 + mu) / [1 - (s - 1) mu]^2   (mu >= 0),   p_H = rho0 c0^2 mu   (mu < 0),
+ *   p   = p_H (1 - Gamma0 mu / 2) + Gamma0 rho e.
+ */
+class MieGruneisen final : public EquationOfState {
+public:
+  MieGruneisen(double rho0, double c0, double s, double gamma0);
+  EosState evaluate(double rho, double e) const override;
+  double reference_density() const override { return rho0_; }
+  std::string name() const override { return "mie_gruneisen"; }
+
+private:
+  double rho0_, c0_, s_, gamma0_;
+};
+
+/// Throws NonPhysicalState unless rho > 0 and both rho and e are finite.
+void check_state(double rho, double e, const char* eos_name);
+
+} // namespace materials

@@ -1,0 +1,128 @@
+/**
+ * @file problems/builders.cc
+ * @brief Geometry builders (see builders.h).
+ */
+#include "problems/builders.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace problems {
+
+std::string to_string(Method m) {
+  switch (m) {
+  case Method::sph:
+    return "sph";
+  }
+  return "unknown";
+}
+
+double body_spacing(const BodySpec& body) {
+  if (body.shape == BodySpec::Shape::disc_rings) return body.spacing;
+  double dx = std::numeric_limits<double>::infinity();
+  for (std::size_t d = 0; d < body.size.size(); ++d) dx = std::min(dx, body.size[d] / body.counts[d]);
+  return dx;
+}
+
+namespace {
+
+template <int dim>
+void push(sph::Particles<dim>& out, const sph::Vec<dim>& x, double volume, double dx,
+          const Scene& scene, const BodySpec& body) {
+  const auto& mat = scene.materials[body.material];
+  const std::size_t i = out.size();
+  out.resize(i + 1);
+  out.x[i] = x;
+  for (int d = 0; d < dim; ++d) out.v[i][d] = body.velocity[d];
+  out.rho[i] = mat.density;
+  out.m[i] = mat.density * volume;
+  out.e[i] = body.internal_energy;
+  out.h[i] = scene.smoothing_factor * dx;
+  out.s[i].setZero();
+  out.eps_p[i] = 0;
+  out.T[i] = mat.initial_temperature;
+  out.material[i] = body.material;
+  out.origin[i] = -1;
+}
+
+} // namespace
+
+template <int dim>
+void add_body(const Scene& scene, const BodySpec& body, sph::Particles<dim>& out) {
+  if (body.shape == BodySpec::Shape::block) {
+    sph::Vec<dim> dx;
+    long total = 1;
+    for (int d = 0; d < dim; ++d) {
+      dx[d] = body.size[d] / body.counts[d];
+      total *= body.counts[d];
+    }
+    const double volume = dx.prod();
+    const double h_dx = body_spacing(body);
+    std::array<int, 3> idx{0, 0, 0};
+    for (long k = 0; k < total; ++k) {
+      long rest = k;
+      for (int d = 0; d < dim; ++d) {
+        idx[d] = int(rest % body.counts[d]);
+        rest /= body.counts[d];
+      }
+      sph::Vec<dim> x;
+      for (int d = 0; d < dim; ++d) x[d] = body.lower_corner[d] + (idx[d] + 0.5) * dx[d];
+      push<dim>(out, x, volume, h_dx, scene, body);
+    }
+    return;
+  }
+  // disc (2D) on concentric rings of spacing dx: ring k at radius (k + 1/2) dx carries
+  // round(2 pi r / dx) particles of equal share of the ring's area, so the total mass is exact.
+  if constexpr (dim == 2) {
+    const double dx = body.spacing;
+    const int rings = int(std::lround(body.radius / dx));
+    for (int k = 0; k < rings; ++k) {
+      const double r_in = k * dx, r_out = (k + 1) * dx, r = 0.5 * (r_in + r_out);
+      const int n = std::max(1, int(std::lround(2.0 * M_PI * r / dx)));
+      const double area = M_PI * (r_out * r_out - r_in * r_in) / n;
+      for (int q = 0; q < n; ++q) {
+        const double phi = 2.0 * M_PI * (q + 0.5 * (k % 2)) / n;
+        sph::Vec<dim> x;
+        x[0] = body.centre[0] + r * std::cos(phi);
+        x[1] = body.centre[1] + r * std::sin(phi);
+        push<dim>(out, x, area, dx, scene, body);
+      }
+    }
+  } else {
+    throw std::invalid_argument("disc_rings bodies are 2D only");
+  }
+}
+
+template <int dim>
+sph::Particles<dim> build_particles(const Scene& scene) {
+  sph::Particles<dim> out;
+  for (const auto& b : scene.bodies) add_body<dim>(scene, b, out);
+  out.n_real = out.size();
+  return out;
+}
+
+template <int dim>
+std::vector<sph::Wall<dim>> build_walls(const Scene& scene) {
+  std::vector<sph::Wall<dim>> walls;
+  for (const auto& w : scene.walls) {
+    sph::Wall<dim> wall;
+    for (int d = 0; d < dim; ++d) {
+      wall.point[d] = w.point[d];
+      wall.normal[d] = w.normal[d];
+    }
+    walls.push_back(wall);
+  }
+  return walls;
+}
+
+#define IMPACT_INSTANTIATE(dim)                                                                    \
+  template void add_body<dim>(const Scene&, const BodySpec&, sph::Particles<dim>&);               \
+  template sph::Particles<dim> build_particles<dim>(const Scene&);                                 \
+  template std::vector<sph::Wall<dim>> build_walls<dim>(const Scene&);
+IMPACT_INSTANTIATE(1)
+IMPACT_INSTANTIATE(2)
+IMPACT_INSTANTIATE(3)
+#undef IMPACT_INSTANTIATE
+
+} // namespace problems

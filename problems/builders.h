@@ -1,0 +1,27 @@
+/**
+ * @file problems/builders.h
+ * @brief Geometry builders: particles of a block lattice or of a disc on concentric rings.
+ */
+#pragma once
+
+#include "problems/scene.h"
+#include "sph/particles.h"
+
+namespace problems {
+
+/// Append the particles of one body (spacing dx gets h = factor * dx; mass = rho * dx^dim).
+template <int dim>
+void add_body(const Scene& scene, const BodySpec& body, sph::Particles<dim>& out);
+
+/// All bodies of the scene.
+template <int dim>
+sph::Particles<dim> build_particles(const Scene& scene);
+
+/// The walls of the scene as the particle solver's type.
+template <int dim>
+std::vector<sph::Wall<dim>> build_walls(const Scene& scene);
+
+/// The lattice spacing of a body (block: the smallest of size/count; disc: the ring spacing).
+double body_spacing(const BodySpec& body);
+
+} // namespace problems

@@ -1,0 +1,28 @@
+/**
+ * @file problems/observables.h
+ * @brief The measured quantities of each scene, written into summary.json's "observables".
+ *
+ * taylor_plate (and taylor_bar): with n the normal of the scene's first wall and dx the initial
+ * spacing of the first body,
+ *   final_height_m = max_i (x_i - x_wall) . n + dx / 2      (the top surface above the wall),
+ *   final_width_m  = lateral extent of the particle centres + dx  (2D: max - min across the axis;
+ *                    3D: twice the largest distance from the axis through the centroid, + dx).
+ * Both equal the body's edge lengths at t = 0.
+ */
+#pragma once
+
+#include "problems/scene.h"
+#include "sph/particles.h"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace problems {
+
+using Observables = std::vector<std::pair<std::string, double>>;
+
+template <int dim>
+Observables measure(const Scene& scene, const sph::Particles<dim>& particles);
+
+} // namespace problems

@@ -1,0 +1,64 @@
+/**
+ * @file problems/scene.h
+ * @brief What a scene is, as plain data: materials, bodies, walls, numerical options, output.
+ *
+ * io/parameters.cc fills it from a .prm file; the builders in this folder turn its bodies into
+ * particles. Plain C++ so that the particle engine and its tests never see deal.II.
+ */
+#pragma once
+
+#include "materials/material.h"
+#include "sph/particle_system.h"
+
+#include <string>
+#include <vector>
+
+namespace problems {
+
+enum class Method { sph };
+
+/// A body of particles on a lattice.
+struct BodySpec {
+  enum class Shape { block, disc_rings } shape = Shape::block;
+  int material = 0;
+  std::vector<double> lower_corner; ///< block: corner with the smallest coordinates [m]
+  std::vector<double> size;         ///< block: edge lengths [m]
+  std::vector<int> counts;          ///< block: particles per direction
+  std::vector<double> centre;       ///< disc: centre [m]
+  double radius = 0;                ///< disc: radius [m]
+  double spacing = 0;               ///< disc: ring spacing [m]
+  std::vector<double> velocity;     ///< initial velocity [m/s]
+  double internal_energy = 0;       ///< initial specific internal energy [J/kg]
+};
+
+struct WallSpec {
+  std::vector<double> point;
+  std::vector<double> normal;
+};
+
+struct Scene {
+  std::string name;    ///< e.g. taylor_plate
+  std::string variant; ///< e.g. sph
+  std::string file;    ///< the .prm it was read from
+  int dim = 2;
+  Method method = Method::sph;
+
+  double end_time = 0;
+  long max_steps = 0;
+  double smoothing_factor = 1.2; ///< h = factor x particle spacing
+  sph::SphOptions sph;
+
+  std::vector<materials::Material> materials;
+  std::vector<BodySpec> bodies;
+  std::vector<WallSpec> walls;
+
+  std::string output_dir;
+  long frame_interval = 0; ///< steps between frames; 0 writes the first and last only
+  bool write_frames = true;
+  int threads = 0; ///< 0: OpenMP's default
+  bool quiet = false;
+};
+
+std::string to_string(Method m);
+
+} // namespace problems

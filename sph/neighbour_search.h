@@ -1,0 +1,45 @@
+/**
+ * @file sph/neighbour_search.h
+ * @brief Cell-list neighbour search: particles sorted by the key of their cell, neighbours found in
+ *        the 3^dim surrounding cells by binary search in the sorted keys.
+ *
+ * Sorting (rather than a dense grid) keeps memory proportional to the particle count even when
+ * debris flies far from the target. The list of each particle is in a fixed order (cell, then
+ * index), so sums over it do not depend on the number of threads.
+ */
+#pragma once
+
+#include "sph/particles.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace sph {
+
+template <int dim>
+class NeighbourSearch {
+public:
+  /**
+   * Rebuild the lists: for each of the first n_query points, every point j != i of all n points with
+   * |x_i - x_j| < radius. The radius must bound every pair's kernel support.
+   */
+  void build(const std::vector<Vec<dim>>& x, std::size_t n_query, double radius);
+
+  const std::vector<int>& neighbours(std::size_t i) const { return lists_[i]; }
+
+  /// Total number of (ordered) pairs found in the last build.
+  std::size_t pair_count() const;
+
+private:
+  std::vector<std::pair<std::uint64_t, int>> sorted_; ///< (cell key, particle), by key
+  std::vector<Vec<dim>> sorted_x_;                     ///< positions in that order
+  std::vector<std::size_t> cell_begin_;                ///< first entry of each occupied cell
+  std::vector<std::vector<int>> lists_;
+};
+
+/// All pairs by brute force, for tests.
+template <int dim>
+std::vector<std::vector<int>> brute_force_neighbours(const std::vector<Vec<dim>>& x,
+                                                     std::size_t n_query, double radius);
+
+} // namespace sph

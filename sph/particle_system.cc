@@ -1,0 +1,323 @@
+/**
+ * @file sph/particle_system.cc
+ * @brief The SPH solid (see particle_system.h for the equations).
+ */
+#include "sph/particle_system.h"
+
+#include "materials/stress_update.h"
+#include "sph/kernel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace sph {
+
+namespace {
+
+/// Upper-left dim x dim block of the total stress sigma = -p I + s, divided by rho^2.
+template <int dim>
+MatD<dim> stress_over_rho2(double p, const Mat3& s, double rho) {
+  MatD<dim> a = s.template topLeftCorner<dim, dim>();
+  a.diagonal().array() -= p;
+  return a / (rho * rho);
+}
+
+/// A dim-D velocity gradient embedded in 3x3.
+template <int dim>
+Mat3 embed(const MatD<dim>& l) {
+  Mat3 out = Mat3::Zero();
+  out.template topLeftCorner<dim, dim>() = l;
+  return out;
+}
+
+} // namespace
+
+template <int dim>
+ParticleSystem<dim>::ParticleSystem(std::vector<materials::Material> materials,
+                                    SphOptions options, std::vector<Wall<dim>> walls,
+                                    Particles<dim> initial)
+    : materials_(std::move(materials)), opt_(options), walls_(std::move(walls)),
+      p_(std::move(initial)) {
+  for (auto& w : walls_) w.normal.normalize();
+  p_.n_real = p_.size();
+  for (std::size_t i = 0; i < p_.n_real; ++i)
+    if (p_.material[i] < 0 || p_.material[i] >= int(materials_.size()))
+      throw std::invalid_argument("particle " + std::to_string(i) + " has material id " +
+                                  std::to_string(p_.material[i]) + ", but the scene has " +
+                                  std::to_string(materials_.size()) + " materials");
+  r_.resize(p_.n_real);
+}
+
+template <int dim>
+void ParticleSystem<dim>::initialise() {
+  compute_rates();
+}
+
+template <int dim>
+void ParticleSystem<dim>::evaluate_eos() {
+  const long n = long(p_.n_real);
+  long first_bad = std::numeric_limits<long>::max();
+#pragma omp parallel for schedule(static) reduction(min : first_bad)
+  for (long i = 0; i < n; ++i) {
+    try {
+      const auto st = materials_[p_.material[i]].eos->evaluate(p_.rho[i], p_.e[i]);
+      p_.p[i] = st.p;
+      p_.c[i] = st.c;
+    } catch (const materials::NonPhysicalState&) {
+      first_bad = std::min(first_bad, i);
+    }
+  }
+  if (first_bad != std::numeric_limits<long>::max()) {
+    try { // evaluate the first failing particle again, outside the threads, for its message
+      materials_[p_.material[first_bad]].eos->evaluate(p_.rho[first_bad], p_.e[first_bad]);
+    } catch (const materials::NonPhysicalState& e) {
+      throw StateError(e.what(), first_bad);
+    }
+  }
+}
+
+template <int dim>
+bool ParticleSystem<dim>::lists_valid(double h_max) const {
+  if (x_at_build_.size() != p_.n_real) return false;
+  double d2 = 0;
+  for (std::size_t i = 0; i < p_.n_real; ++i) d2 = std::max(d2, (p_.x[i] - x_at_build_[i]).squaredNorm());
+  // a pair can close by twice the largest displacement; it must still lie beyond any support
+  return search_radius_ - 2.0 * std::sqrt(d2) >= CubicSpline<dim>::support * h_max;
+}
+
+template <int dim>
+void ParticleSystem<dim>::make_ghosts(bool rebuild, double reach) {
+  p_.resize(p_.n_real);
+  if (walls_.empty()) return;
+  if (rebuild) {
+    ghost_source_.clear();
+    for (std::size_t w = 0; w < walls_.size(); ++w)
+      for (std::size_t i = 0; i < p_.n_real; ++i) {
+        const double d = (p_.x[i] - walls_[w].point).dot(walls_[w].normal);
+        if (d >= 0.0 && d < reach) ghost_source_.push_back({int(i), int(w)});
+      }
+  }
+  p_.resize(p_.n_real + ghost_source_.size());
+  for (std::size_t k = 0; k < ghost_source_.size(); ++k) {
+    const auto [i, w] = ghost_source_[k];
+    const auto& wall = walls_[w];
+    // reflection across the wall plane: x' = x - 2 ((x - x0).n) n, v' = P v, s' = P s P
+    Mat3 P = Mat3::Identity();
+    P.template topLeftCorner<dim, dim>() -= 2.0 * wall.normal * wall.normal.transpose();
+    const std::size_t g = p_.n_real + k;
+    p_.copy(i, g);
+    const double d = (p_.x[i] - wall.point).dot(wall.normal);
+    p_.x[g] = p_.x[i] - 2.0 * d * wall.normal;
+    p_.v[g] = P.template topLeftCorner<dim, dim>() * p_.v[i];
+    p_.s[g] = P * p_.s[i] * P;
+  }
+}
+
+template <int dim>
+void ParticleSystem<dim>::compute_rates() {
+  using Kernel = CubicSpline<dim>;
+  evaluate_eos();
+
+  // Verlet lists: the candidate lists (and the ghost set) are built with a skin and kept until a
+  // particle could have crossed it; the exact support test is in the pair loop below.
+  double h_max = 0;
+  for (std::size_t i = 0; i < p_.n_real; ++i) h_max = std::max(h_max, p_.h[i]);
+  const bool rebuild = !lists_valid(h_max);
+  if (rebuild) search_radius_ = Kernel::support * h_max * (1.0 + opt_.neighbour_skin);
+  make_ghosts(rebuild, search_radius_);
+  if (rebuild) {
+    search_.build(p_.x, p_.n_real, search_radius_);
+    x_at_build_.assign(p_.x.begin(), p_.x.begin() + long(p_.n_real));
+    ++list_builds_;
+  }
+  const std::size_t n_all = p_.size();
+
+  // per-particle factors of the pair sums
+  sig_.resize(n_all);
+  auto& sig = sig_;
+  for (std::size_t i = 0; i < n_all; ++i) sig[i] = stress_over_rho2<dim>(p_.p[i], p_.s[i], p_.rho[i]);
+
+  const long n = long(p_.n_real);
+  std::size_t pairs = 0;
+#pragma omp parallel for schedule(static) reduction(+ : pairs)
+  for (long i = 0; i < n; ++i) {
+    const Vec<dim> xi = p_.x[i], vi = p_.v[i];
+    const double hi = p_.h[i], rhoi = p_.rho[i], ci = p_.c[i];
+    double drho = 0, de = 0, max_mu = 0;
+    Vec<dim> dv = Vec<dim>::Zero();
+    MatD<dim> L = MatD<dim>::Zero();
+    for (const int j : search_.neighbours(i)) {
+      const Vec<dim> xij = xi - p_.x[j];
+      const double r2 = xij.squaredNorm();
+      const double hij = 0.5 * (hi + p_.h[j]);
+      if (r2 >= Kernel::support * Kernel::support * hij * hij) continue;
+      ++pairs;
+      const double r = std::sqrt(r2);
+      const Vec<dim> gradW = r > 0 ? Vec<dim>(Kernel::derivative(r, hij) / r * xij) : Vec<dim>::Zero();
+      const Vec<dim> vij = vi - p_.v[j];
+      const double mj = p_.m[j];
+      const double v_dot_grad = vij.dot(gradW);
+
+      // Monaghan (1992) viscosity, active in approach only
+      double pi_ij = 0;
+      const double v_dot_x = vij.dot(xij);
+      if (v_dot_x < 0) {
+        const double mu = hij * v_dot_x / (r2 + opt_.eta2 * hij * hij);
+        const double c_bar = 0.5 * (ci + p_.c[j]);
+        const double rho_bar = 0.5 * (rhoi + p_.rho[j]);
+        pi_ij = (-opt_.alpha * c_bar * mu + opt_.beta * mu * mu) / rho_bar;
+        max_mu = std::max(max_mu, -mu);
+      }
+
+      drho += mj * v_dot_grad;
+      L -= (mj / p_.rho[j]) * vij * gradW.transpose();
+      const Vec<dim> sig_i_grad = sig[i] * gradW;
+      dv += mj * (sig_i_grad + sig[j] * gradW - pi_ij * gradW);
+      de += -mj * vij.dot(sig_i_grad) + 0.5 * mj * pi_ij * v_dot_grad;
+    }
+    r_.drho[i] = drho;
+    r_.dv[i] = dv;
+    r_.de[i] = de;
+    r_.max_mu[i] = max_mu;
+    const Mat3 L3 = embed<dim>(L);
+    r_.grad_v[i] = L3;
+    const auto& mat = materials_[p_.material[i]];
+    r_.ds[i] = mat.has_strength() ? materials::jaumann_rate(p_.s[i], L3, mat.strength->shear_modulus())
+                                  : Mat3::Zero();
+    r_.dh[i] = opt_.variable_h ? -hi / (dim * rhoi) * drho : 0.0;
+  }
+  pair_interactions_ = pairs;
+}
+
+template <int dim>
+void ParticleSystem<dim>::return_to_yield(bool record) {
+  const long n = long(p_.n_real);
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const auto& mat = materials_[p_.material[i]];
+    if (!mat.has_strength()) continue;
+    const double rate = materials::equivalent_rate(materials::sym(r_.grad_v[i]));
+    const double y = mat.strength->yield_stress({p_.eps_p[i], rate, p_.T[i]});
+    const double d_eps = materials::radial_return(p_.s[i], y, mat.strength->shear_modulus());
+    if (record && d_eps > 0) {
+      p_.eps_p[i] += d_eps;
+      p_.T[i] += mat.plastic_heating(y, d_eps, p_.rho[i]);
+    }
+  }
+}
+
+template <int dim>
+void ParticleSystem<dim>::advance(double dt) {
+  const std::size_t n = p_.n_real;
+  p_.resize(n); // drop the ghosts: they are rebuilt from the new state
+  v_half_.resize(n);
+  rho_half_.resize(n);
+  e_half_.resize(n);
+  h_half_.resize(n);
+  s_half_.resize(n);
+  const double hdt = 0.5 * dt;
+
+  // first kick to the half step, then drift
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < long(n); ++i) {
+    p_.v[i] += hdt * r_.dv[i];
+    p_.rho[i] += hdt * r_.drho[i];
+    p_.e[i] += hdt * r_.de[i];
+    p_.h[i] += hdt * r_.dh[i];
+    p_.s[i] += hdt * r_.ds[i];
+  }
+  return_to_yield(true);
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < long(n); ++i) {
+    v_half_[i] = p_.v[i];
+    rho_half_[i] = p_.rho[i];
+    e_half_[i] = p_.e[i];
+    h_half_[i] = p_.h[i];
+    s_half_[i] = p_.s[i];
+    p_.x[i] += dt * p_.v[i];
+    // predicted end-of-step state, with the old rates, at which the new rates are evaluated
+    p_.v[i] += hdt * r_.dv[i];
+    p_.rho[i] += hdt * r_.drho[i];
+    p_.e[i] += hdt * r_.de[i];
+    p_.h[i] += hdt * r_.dh[i];
+    p_.s[i] += hdt * r_.ds[i];
+  }
+  return_to_yield(false);
+  compute_rates();
+
+  // second kick with the new rates
+  p_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < long(n); ++i) {
+    p_.v[i] = v_half_[i] + hdt * r_.dv[i];
+    p_.rho[i] = rho_half_[i] + hdt * r_.drho[i];
+    p_.e[i] = e_half_[i] + hdt * r_.de[i];
+    p_.h[i] = h_half_[i] + hdt * r_.dh[i];
+    p_.s[i] = s_half_[i] + hdt * r_.ds[i];
+  }
+  return_to_yield(true);
+  evaluate_eos(); // p and c of the state at the end of the step, for output and the time step
+  last_dt_ = dt;
+}
+
+template <int dim>
+TimeStepVote ParticleSystem<dim>::stable_time_step() const {
+  TimeStepVote vote{std::numeric_limits<double>::infinity(), "none", -1};
+  for (std::size_t i = 0; i < p_.n_real; ++i) {
+    const auto& mat = materials_[p_.material[i]];
+    const double g = mat.strength->shear_modulus();
+    const double c_l = std::sqrt(p_.c[i] * p_.c[i] + 4.0 * g / (3.0 * p_.rho[i]));
+    const double signal = c_l + 0.6 * (opt_.alpha * p_.c[i] + opt_.beta * r_.max_mu[i]);
+    const double dt_cfl = signal > 0 ? opt_.cfl * p_.h[i] / signal
+                                     : std::numeric_limits<double>::infinity();
+    if (dt_cfl < vote.dt) vote = {dt_cfl, "CFL", long(i)};
+    const double a = r_.dv[i].norm();
+    const double dt_acc = a > 0 ? opt_.cfl * std::sqrt(p_.h[i] / a)
+                                : std::numeric_limits<double>::infinity();
+    if (dt_acc < vote.dt) vote = {dt_acc, "acceleration", long(i)};
+  }
+  return vote;
+}
+
+template <int dim>
+void ParticleSystem<dim>::check_finite() const {
+  for (std::size_t i = 0; i < p_.n_real; ++i) {
+    const char* bad = nullptr;
+    if (!p_.x[i].allFinite()) bad = "position";
+    else if (!p_.v[i].allFinite()) bad = "velocity";
+    else if (!std::isfinite(p_.rho[i]) || !(p_.rho[i] > 0)) bad = "density";
+    else if (!std::isfinite(p_.e[i])) bad = "internal energy";
+    else if (!std::isfinite(p_.h[i]) || !(p_.h[i] > 0)) bad = "smoothing length";
+    else if (!p_.s[i].allFinite()) bad = "deviatoric stress";
+    else if (!std::isfinite(p_.p[i])) bad = "pressure";
+    if (bad) {
+      std::ostringstream msg;
+      msg << "non-finite or non-physical " << bad << " at particle " << i << " (x = "
+          << p_.x[i].transpose() << ", rho = " << p_.rho[i] << ", e = " << p_.e[i]
+          << ", h = " << p_.h[i] << ")";
+      throw StateError(msg.str(), long(i));
+    }
+  }
+}
+
+template <int dim>
+Totals<dim> ParticleSystem<dim>::totals() const {
+  Totals<dim> t;
+  for (std::size_t i = 0; i < p_.n_real; ++i) {
+    const double m = p_.m[i];
+    t.mass += m;
+    t.momentum += m * p_.v[i];
+    t.momentum_scale += m * p_.v[i].norm();
+    t.kinetic += 0.5 * m * p_.v[i].squaredNorm();
+    t.internal += m * p_.e[i];
+  }
+  return t;
+}
+
+template class ParticleSystem<1>;
+template class ParticleSystem<2>;
+template class ParticleSystem<3>;
+
+} // namespace sph

@@ -1,0 +1,137 @@
+/**
+ * @file sph/particle_system.h
+ * @brief The SPH solid: rate equations of Eq. (19)–(21) of Liu, Liu & Lam 2006 with Monaghan
+ *        viscosity, variable h (Eq. 11), mirrored-ghost rigid walls, and a leapfrog step.
+ *
+ * The discrete equations, with sigma = -p I + s and grad_i W_ij the gradient of the kernel of the
+ * mean smoothing length h_ij = (h_i + h_j) / 2 (antisymmetric in i, j):
+ *   drho_i/dt = sum_j m_j (v_i - v_j) . grad_i W_ij
+ *   dv_i/dt   = sum_j m_j (sigma_i / rho_i^2 + sigma_j / rho_j^2 - Pi_ij I) grad_i W_ij
+ *   de_i/dt   = - sum_j m_j (v_i - v_j) . (sigma_i / rho_i^2) grad_i W_ij
+ *               + 1/2 sum_j m_j Pi_ij (v_i - v_j) . grad_i W_ij
+ *   L_i       = sum_j (m_j / rho_j) (v_j - v_i) (x) grad_i W_ij              (Eq. 20–21)
+ *   ds_i/dt   = Jaumann rate of L_i, then radial return
+ * For pressure alone the energy equation is the paper's Eq. (19); written with the full stress it
+ * pairs exactly with the momentum equation, so the semi-discrete total energy is conserved, and
+ * the momentum equation is antisymmetric in i, j, so total momentum is conserved to round-off.
+ */
+#pragma once
+
+#include "materials/material.h"
+#include "sph/neighbour_search.h"
+#include "sph/particles.h"
+
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sph {
+
+/// Numerical options of the particle solver.
+struct SphOptions {
+  double alpha = 1.0;      ///< Monaghan viscosity, linear term
+  double beta = 1.0;       ///< Monaghan viscosity, quadratic term
+  double eta2 = 0.01;      ///< the 0.01 h^2 that keeps mu_ij finite at small r
+  bool variable_h = true;  ///< evolve h by Eq. (11)
+  double cfl = 0.3;        ///< Courant number of the time step
+  double neighbour_skin = 0.2; ///< Verlet skin of the neighbour lists, fraction of the support
+};
+
+/// A rigid, frictionless wall: the half-space (x - point) . normal < 0 is solid; normal points
+/// into the material.
+template <int dim>
+struct Wall {
+  Vec<dim> point;
+  Vec<dim> normal;
+};
+
+/// A part's vote for the time step, with its reason and the particle that limits it.
+struct TimeStepVote {
+  double dt;
+  std::string reason;
+  long index;
+};
+
+/// Totals over the real particles.
+template <int dim>
+struct Totals {
+  double mass = 0, kinetic = 0, internal = 0;
+  Vec<dim> momentum = Vec<dim>::Zero();
+  double momentum_scale = 0; ///< sum_i m_i |v_i|, the scale against which momentum error is relative
+  double total() const { return kinetic + internal; }
+};
+
+/// A non-finite or non-physical state, with the particle that has it.
+class StateError : public std::runtime_error {
+public:
+  StateError(const std::string& what, long particle)
+      : std::runtime_error(what), particle_(particle) {}
+  long particle() const { return particle_; }
+
+private:
+  long particle_;
+};
+
+template <int dim>
+class ParticleSystem {
+public:
+  ParticleSystem(std::vector<materials::Material> materials, SphOptions options,
+                 std::vector<Wall<dim>> walls, Particles<dim> initial);
+
+  /// Evaluate the rates of the initial state (call once before the first advance()).
+  void initialise();
+
+  /// The largest stable step: CFL on h / (c_L + viscous signal) and sqrt(h / |a|).
+  TimeStepVote stable_time_step() const;
+
+  /// One leapfrog (kick–drift–kick) step; rates at the end of the step are evaluated once.
+  void advance(double dt);
+
+  /// Throws StateError naming the first particle with a non-finite quantity.
+  void check_finite() const;
+
+  Totals<dim> totals() const;
+
+  const Particles<dim>& particles() const { return p_; }
+  const Rates<dim>& rates() const { return r_; }
+  const std::vector<materials::Material>& materials() const { return materials_; }
+  std::size_t n_real() const { return p_.n_real; }
+  std::size_t n_ghost() const { return p_.size() - p_.n_real; }
+  /// Pair interactions (ordered pairs inside the kernel support) of the last evaluation.
+  std::size_t pair_interactions() const { return pair_interactions_; }
+  /// How often the neighbour lists were rebuilt.
+  std::size_t list_builds() const { return list_builds_; }
+
+private:
+  void evaluate_eos();
+  /// Ghosts mirror the real particles within `reach` of a wall; the set is chosen on a rebuild
+  /// and refreshed from its sources otherwise.
+  void make_ghosts(bool rebuild, double reach);
+  /// True while no pair can have come within the kernel support without being in the lists.
+  bool lists_valid(double h_max) const;
+  void compute_rates();
+  /// Radial return of every particle's s; returns nothing, updates s (and eps_p, T if record).
+  void return_to_yield(bool record);
+
+  std::vector<materials::Material> materials_;
+  SphOptions opt_;
+  std::vector<Wall<dim>> walls_;
+  Particles<dim> p_;
+  Rates<dim> r_;
+  NeighbourSearch<dim> search_;
+  std::size_t pair_interactions_ = 0;
+  std::vector<std::array<int, 2>> ghost_source_; ///< (real particle, wall) of each ghost
+  std::vector<Vec<dim>> x_at_build_;             ///< real positions when the lists were built
+  double search_radius_ = 0;
+  std::size_t list_builds_ = 0;
+  std::vector<MatD<dim>> sig_; ///< (-p I + s) / rho^2 of every particle, for the pair loop
+  double last_dt_ = 0;
+
+  // the half-step state of the leapfrog
+  std::vector<Vec<dim>> v_half_;
+  std::vector<double> rho_half_, e_half_, h_half_;
+  std::vector<Mat3> s_half_;
+};
+
+} // namespace sph

@@ -1,0 +1,104 @@
+/**
+ * @file sph/particles.h
+ * @brief Particle state as a struct of arrays, one contiguous typed array per quantity.
+ *
+ * Indices [0, n_real) are the material's particles; the ghost particles that mirror them across
+ * rigid walls are appended behind, at [n_real, size()), and rebuilt every evaluation.
+ */
+#pragma once
+
+#include "materials/tensor.h"
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+namespace sph {
+
+using materials::Mat3;
+
+template <int dim>
+using Vec = Eigen::Matrix<double, dim, 1>;
+
+template <int dim>
+using MatD = Eigen::Matrix<double, dim, dim>;
+
+template <int dim>
+struct Particles {
+  // --- state that the integrator advances
+  std::vector<Vec<dim>> x;  ///< position [m]
+  std::vector<Vec<dim>> v;  ///< velocity [m/s]
+  std::vector<double> rho;  ///< density [kg/m^3]
+  std::vector<double> e;    ///< specific internal energy [J/kg]
+  std::vector<double> h;    ///< smoothing length [m]
+  std::vector<Mat3> s;      ///< deviatoric stress, always 3x3 (plane strain / uniaxial strain) [Pa]
+  // --- history and constants
+  std::vector<double> m;     ///< mass [kg]
+  std::vector<double> eps_p; ///< equivalent plastic strain [-]
+  std::vector<double> T;     ///< temperature [K]
+  std::vector<int> material; ///< index into the scene's materials
+  std::vector<int> origin;   ///< -1: born a particle; otherwise the element it was converted from
+  // --- derived each evaluation
+  std::vector<double> p; ///< pressure [Pa]
+  std::vector<double> c; ///< sound speed [m/s]
+
+  std::size_t n_real = 0;
+
+  std::size_t size() const { return x.size(); }
+
+  /// Resize every array (real + ghost) to n entries, keeping what is there.
+  void resize(std::size_t n) {
+    x.resize(n);
+    v.resize(n);
+    rho.resize(n);
+    e.resize(n);
+    h.resize(n);
+    s.resize(n, Mat3::Zero());
+    m.resize(n);
+    eps_p.resize(n);
+    T.resize(n);
+    material.resize(n);
+    origin.resize(n, -1);
+    p.resize(n);
+    c.resize(n);
+  }
+
+  /// Copy particle `from` into slot `to` (used to make ghosts).
+  void copy(std::size_t from, std::size_t to) {
+    x[to] = x[from];
+    v[to] = v[from];
+    rho[to] = rho[from];
+    e[to] = e[from];
+    h[to] = h[from];
+    s[to] = s[from];
+    m[to] = m[from];
+    eps_p[to] = eps_p[from];
+    T[to] = T[from];
+    material[to] = material[from];
+    origin[to] = origin[from];
+    p[to] = p[from];
+    c[to] = c[from];
+  }
+};
+
+/// Time derivatives of the integrated state, for the real particles.
+template <int dim>
+struct Rates {
+  std::vector<Vec<dim>> dv;
+  std::vector<double> drho, de, dh;
+  std::vector<Mat3> ds;
+  std::vector<Mat3> grad_v;  ///< velocity gradient L (3x3 embedding), for strain rate and output
+  std::vector<double> max_mu; ///< largest viscous mu_ij seen by the particle, for the time step
+
+  void resize(std::size_t n) {
+    dv.resize(n);
+    drho.resize(n);
+    de.resize(n);
+    dh.resize(n);
+    ds.resize(n);
+    grad_v.resize(n);
+    max_mu.resize(n);
+  }
+};
+
+} // namespace sph
