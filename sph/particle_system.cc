@@ -58,6 +58,8 @@ void ParticleSystem<dim>::initialise() {
 template <int dim>
 void ParticleSystem<dim>::evaluate_eos() {
   const long n = long(p_.n_real);
+  sig_.resize(p_.size());
+  vol_.resize(p_.size());
   long first_bad = std::numeric_limits<long>::max();
 #pragma omp parallel for schedule(static) reduction(min : first_bad)
   for (long i = 0; i < n; ++i) {
@@ -65,6 +67,8 @@ void ParticleSystem<dim>::evaluate_eos() {
       const auto st = materials_[p_.material[i]].eos->evaluate(p_.rho[i], p_.e[i]);
       p_.p[i] = st.p;
       p_.c[i] = st.c;
+      sig_[i] = stress_over_rho2<dim>(st.p, p_.s[i], p_.rho[i]);
+      vol_[i] = p_.m[i] / p_.rho[i];
     } catch (const materials::NonPhysicalState&) {
       first_bad = std::min(first_bad, i);
     }
@@ -135,9 +139,14 @@ void ParticleSystem<dim>::compute_rates() {
   const std::size_t n_all = p_.size();
 
   // per-particle factors of the pair sums
+  // ghosts: their stress factors from their (mirrored) state
   sig_.resize(n_all);
+  vol_.resize(n_all);
   auto& sig = sig_;
-  for (std::size_t i = 0; i < n_all; ++i) sig[i] = stress_over_rho2<dim>(p_.p[i], p_.s[i], p_.rho[i]);
+  for (std::size_t i = p_.n_real; i < n_all; ++i) {
+    sig[i] = stress_over_rho2<dim>(p_.p[i], p_.s[i], p_.rho[i]);
+    vol_[i] = p_.m[i] / p_.rho[i];
+  }
 
   const long n = long(p_.n_real);
   std::size_t pairs = 0;
@@ -172,7 +181,7 @@ void ParticleSystem<dim>::compute_rates() {
       }
 
       drho += mj * v_dot_grad;
-      L -= (mj / p_.rho[j]) * vij * gradW.transpose();
+      L -= vol_[j] * vij * gradW.transpose();
       const Vec<dim> sig_i_grad = sig[i] * gradW;
       dv += mj * (sig_i_grad + sig[j] * gradW - pi_ij * gradW);
       de += -mj * vij.dot(sig_i_grad) + 0.5 * mj * pi_ij * v_dot_grad;
@@ -183,6 +192,7 @@ void ParticleSystem<dim>::compute_rates() {
     r_.max_mu[i] = max_mu;
     const Mat3 L3 = embed<dim>(L);
     r_.grad_v[i] = L3;
+    r_.eq_rate[i] = materials::equivalent_rate(materials::sym(L3));
     const auto& mat = materials_[p_.material[i]];
     r_.ds[i] = mat.has_strength() ? materials::jaumann_rate(p_.s[i], L3, mat.strength->shear_modulus())
                                   : Mat3::Zero();
@@ -192,19 +202,14 @@ void ParticleSystem<dim>::compute_rates() {
 }
 
 template <int dim>
-void ParticleSystem<dim>::return_to_yield(bool record) {
-  const long n = long(p_.n_real);
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) {
-    const auto& mat = materials_[p_.material[i]];
-    if (!mat.has_strength()) continue;
-    const double rate = materials::equivalent_rate(materials::sym(r_.grad_v[i]));
-    const double y = mat.strength->yield_stress({p_.eps_p[i], rate, p_.T[i]});
-    const double d_eps = materials::radial_return(p_.s[i], y, mat.strength->shear_modulus());
-    if (record && d_eps > 0) {
-      p_.eps_p[i] += d_eps;
-      p_.T[i] += mat.plastic_heating(y, d_eps, p_.rho[i]);
-    }
+void ParticleSystem<dim>::return_to_yield(std::size_t i, bool record) {
+  const auto& mat = materials_[p_.material[i]];
+  if (!mat.has_strength()) return;
+  const double y = mat.strength->yield_stress({p_.eps_p[i], r_.eq_rate[i], p_.T[i]});
+  const double d_eps = materials::radial_return(p_.s[i], y, mat.strength->shear_modulus());
+  if (record && d_eps > 0) {
+    p_.eps_p[i] += d_eps;
+    p_.T[i] += mat.plastic_heating(y, d_eps, p_.rho[i]);
   }
 }
 
@@ -219,47 +224,46 @@ void ParticleSystem<dim>::advance(double dt) {
   s_half_.resize(n);
   const double hdt = 0.5 * dt;
 
-  // first kick to the half step, then drift
+  // Per particle, in one pass (one thread fork per stage keeps small runs fast):
+  // first kick to the half step, radial return, drift, and the predicted end-of-step state
+  // (half step + the old rates) at which the new rates are evaluated.
 #pragma omp parallel for schedule(static)
-  for (long i = 0; i < long(n); ++i) {
+  for (long li = 0; li < long(n); ++li) {
+    const std::size_t i = std::size_t(li);
     p_.v[i] += hdt * r_.dv[i];
     p_.rho[i] += hdt * r_.drho[i];
     p_.e[i] += hdt * r_.de[i];
     p_.h[i] += hdt * r_.dh[i];
     p_.s[i] += hdt * r_.ds[i];
-  }
-  return_to_yield(true);
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < long(n); ++i) {
+    return_to_yield(i, true);
     v_half_[i] = p_.v[i];
     rho_half_[i] = p_.rho[i];
     e_half_[i] = p_.e[i];
     h_half_[i] = p_.h[i];
     s_half_[i] = p_.s[i];
     p_.x[i] += dt * p_.v[i];
-    // predicted end-of-step state, with the old rates, at which the new rates are evaluated
     p_.v[i] += hdt * r_.dv[i];
     p_.rho[i] += hdt * r_.drho[i];
     p_.e[i] += hdt * r_.de[i];
     p_.h[i] += hdt * r_.dh[i];
     p_.s[i] += hdt * r_.ds[i];
+    return_to_yield(i, false);
   }
-  return_to_yield(false);
   compute_rates();
 
-  // second kick with the new rates
+  // second kick with the new rates, radial return, and p, c of the end-of-step state
   p_.resize(n);
 #pragma omp parallel for schedule(static)
-  for (long i = 0; i < long(n); ++i) {
+  for (long li = 0; li < long(n); ++li) {
+    const std::size_t i = std::size_t(li);
     p_.v[i] = v_half_[i] + hdt * r_.dv[i];
     p_.rho[i] = rho_half_[i] + hdt * r_.drho[i];
     p_.e[i] = e_half_[i] + hdt * r_.de[i];
     p_.h[i] = h_half_[i] + hdt * r_.dh[i];
     p_.s[i] = s_half_[i] + hdt * r_.ds[i];
+    return_to_yield(i, true);
   }
-  return_to_yield(true);
-  evaluate_eos(); // p and c of the state at the end of the step, for output and the time step
-  last_dt_ = dt;
+  evaluate_eos();
 }
 
 template <int dim>

@@ -111,8 +111,8 @@ private:
   /// True while no pair can have come within the kernel support without being in the lists.
   bool lists_valid(double h_max) const;
   void compute_rates();
-  /// Radial return of every particle's s; returns nothing, updates s (and eps_p, T if record).
-  void return_to_yield(bool record);
+  /// Radial return of particle i's s; with `record`, the plastic strain and heating are kept.
+  void return_to_yield(std::size_t i, bool record);
 
   std::vector<materials::Material> materials_;
   SphOptions opt_;
@@ -126,6 +126,7 @@ private:
   double search_radius_ = 0;
   std::size_t list_builds_ = 0;
   std::vector<MatD<dim>> sig_; ///< (-p I + s) / rho^2 of every particle, for the pair loop
+  std::vector<double> vol_;    ///< m / rho of every particle
   double last_dt_ = 0;
 
   // the half-step state of the leapfrog

@@ -89,6 +89,7 @@ struct Rates {
   std::vector<Mat3> ds;
   std::vector<Mat3> grad_v;  ///< velocity gradient L (3x3 embedding), for strain rate and output
   std::vector<double> max_mu; ///< largest viscous mu_ij seen by the particle, for the time step
+  std::vector<double> eq_rate; ///< equivalent strain rate sqrt(2/3 D':D') [1/s]
 
   void resize(std::size_t n) {
     dv.resize(n);
@@ -98,6 +99,7 @@ struct Rates {
     ds.resize(n);
     grad_v.resize(n);
     max_mu.resize(n);
+    eq_rate.resize(n);
   }
 };
 

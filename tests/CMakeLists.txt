@@ -1,1 +1,44 @@
+include(GoogleTest)
 
+# unit tests of the particle engine and materials: no deal.II
+add_executable(unit_tests test_materials.cc test_kernel.cc test_neighbours.cc test_conservation.cc)
+target_link_libraries(unit_tests PRIVATE problems sph materials GTest::gtest_main)
+gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# tests of the scene reader and of the run loop: these link io/ (deal.II) through the simulation
+add_executable(io_tests test_io.cc)
+target_link_libraries(io_tests PRIVATE simulation GTest::gtest_main)
+target_compile_definitions(io_tests PRIVATE IMPACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(io_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# `impact` itself: bad input exits with code 2 and names what is wrong
+add_test(NAME cli_missing_scene_exits_2
+         COMMAND bash -c "$<TARGET_FILE:impact> run no_such_scene.prm; test $? -eq 2")
+add_test(NAME cli_bad_override_exits_2
+         COMMAND bash -c "$<TARGET_FILE:impact> run ${PROJECT_SOURCE_DIR}/problems/taylor_plate/sph.prm --set Time/CFL=9 2>&1 | grep -q CFL && { $<TARGET_FILE:impact> run ${PROJECT_SOURCE_DIR}/problems/taylor_plate/sph.prm --set Time/CFL=9; test $? -eq 2; }")
+set_tests_properties(cli_missing_scene_exits_2 cli_bad_override_exits_2 PROPERTIES LABELS unit)
+
+# regression: the paper's scenes, run by the real executable, then checked
+set(IMPACT_TEST_OUTPUT ${PROJECT_BINARY_DIR}/test-output)
+add_test(NAME run_taylor_plate_sph
+         COMMAND impact run ${PROJECT_SOURCE_DIR}/problems/taylor_plate/sph.prm
+                 --output ${IMPACT_TEST_OUTPUT}/taylor_plate_sph --quiet)
+set_tests_properties(run_taylor_plate_sph PROPERTIES FIXTURES_SETUP taylor_plate_sph LABELS regression)
+
+add_executable(regression_tests test_regression.cc)
+target_link_libraries(regression_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+add_test(NAME regression_taylor_plate_sph COMMAND regression_tests --gtest_filter=TaylorPlate.Sph*)
+set_tests_properties(regression_taylor_plate_sph PROPERTIES FIXTURES_REQUIRED taylor_plate_sph
+                     ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
+
+# ParaView opens the series and renders the last frame
+find_program(PVBATCH pvbatch)
+find_program(XVFB_RUN xvfb-run)
+if(PVBATCH AND XVFB_RUN)
+  add_test(NAME paraview_taylor_plate_sph
+           COMMAND ${XVFB_RUN} -a ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_check.py
+                   ${IMPACT_TEST_OUTPUT}/taylor_plate_sph/taylor_plate_sph.pvd
+                   ${IMPACT_TEST_OUTPUT}/taylor_plate_sph/final_plastic_strain.png)
+  set_tests_properties(paraview_taylor_plate_sph PROPERTIES FIXTURES_REQUIRED taylor_plate_sph
+                       LABELS regression TIMEOUT 300)
+endif()

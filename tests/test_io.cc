@@ -1,0 +1,149 @@
+/**
+ * @file tests/test_io.cc
+ * @brief Scene files (declared patterns, ranges, errors that name key and file, --set) and the
+ *        run's independence of the thread count.
+ */
+#include "apps/simulation.h"
+#include "io/parameters.h"
+
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string taylor = std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_plate/sph.prm";
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// The Taylor scene with one line replaced (or appended), written to a temporary file.
+std::string variant_file(const std::string& from, const std::string& to, const std::string& name) {
+  std::string text = read(taylor);
+  if (from.empty()) text += "\n" + to + "\n";
+  else text = std::regex_replace(text, std::regex(from), to);
+  const fs::path dir = fs::temp_directory_path() / "impact_test_io";
+  fs::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+/// The ParameterError message of reading `file`, or "" if it reads.
+std::string error_of(const std::string& file, const std::vector<std::string>& overrides = {}) {
+  try {
+    io::read_scene(file, overrides);
+  } catch (const io::ParameterError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+} // namespace
+
+TEST(Parameters, TaylorSceneReads) {
+  const auto sc = io::read_scene(taylor);
+  EXPECT_EQ(sc.name, "taylor_plate");
+  EXPECT_EQ(sc.dim, 2);
+  ASSERT_EQ(sc.bodies.size(), 1u);
+  EXPECT_EQ(sc.bodies[0].counts, (std::vector<int>{20, 67}));
+  EXPECT_DOUBLE_EQ(sc.bodies[0].velocity[1], -200.0);
+  ASSERT_EQ(sc.materials.size(), 1u);
+  EXPECT_EQ(sc.materials[0].eos->name(), "mie_gruneisen");
+  EXPECT_DOUBLE_EQ(sc.materials[0].strength->shear_modulus(), 80e9);
+}
+
+TEST(Parameters, UnknownKeyNamesKeyAndFile) {
+  const auto f = variant_file("", "set Smoothing factr = 1.2", "unknown.prm");
+  const auto msg = error_of(f);
+  EXPECT_NE(msg.find("Smoothing factr"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("unknown.prm"), std::string::npos) << msg;
+}
+
+TEST(Parameters, OutOfRangeNamesKey) {
+  const auto f = variant_file("set CFL = 0.3", "set CFL = 5", "range.prm");
+  const auto msg = error_of(f);
+  EXPECT_NE(msg.find("CFL"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("range.prm"), std::string::npos) << msg;
+}
+
+TEST(Parameters, MalformedValueNamesKey) {
+  const auto f = variant_file("set Shear modulus = 80e9", "set Shear modulus = eighty", "bad.prm");
+  EXPECT_NE(error_of(f).find("Shear modulus"), std::string::npos) << error_of(f);
+}
+
+TEST(Parameters, WrongLengthForDimensionNamesKey) {
+  const auto f = variant_file("set Velocity = 0, -200", "set Velocity = 0, -200, 0", "len.prm");
+  const auto msg = error_of(f);
+  EXPECT_NE(msg.find("Body 1/Velocity"), std::string::npos) << msg;
+}
+
+TEST(Parameters, MissingFile) {
+  EXPECT_NE(error_of("/nonexistent/scene.prm").find("/nonexistent/scene.prm"), std::string::npos);
+}
+
+TEST(Parameters, MaterialNumberOutOfRange) {
+  const auto f = variant_file("set Material = 1", "set Material = 3", "mat.prm");
+  EXPECT_NE(error_of(f).find("Body 1/Material"), std::string::npos) << error_of(f);
+}
+
+TEST(Parameters, OverridesApplyAndAreChecked) {
+  const auto sc = io::read_scene(taylor, {"Time/End time=5e-6", "Body 1/Velocity=0, -100"});
+  EXPECT_DOUBLE_EQ(sc.end_time, 5e-6);
+  EXPECT_DOUBLE_EQ(sc.bodies[0].velocity[1], -100.0);
+  EXPECT_NE(error_of(taylor, {"Time/Ending=1"}).find("Ending"), std::string::npos);
+  EXPECT_NE(error_of(taylor, {"Time/CFL=2"}).find("CFL"), std::string::npos);
+  EXPECT_NE(error_of(taylor, {"no equals sign"}).find("no equals sign"), std::string::npos);
+}
+
+TEST(Parameters, EffectiveParametersAreComplete) {
+  std::string effective;
+  io::read_scene(taylor, {}, &effective);
+  EXPECT_NE(effective.find("subsection Material 1"), std::string::npos);
+  EXPECT_NE(effective.find("Yield stress"), std::string::npos);
+  // and they read back to the same scene
+  const fs::path f = fs::temp_directory_path() / "impact_test_io" / "effective.prm";
+  fs::create_directories(f.parent_path());
+  std::ofstream(f) << effective;
+  const auto again = io::read_scene(f.string());
+  EXPECT_EQ(again.bodies[0].counts, (std::vector<int>{20, 67}));
+}
+
+TEST(Threads, RunIsBitwiseIdenticalForOneAndTwoThreads) {
+  auto scene = io::read_scene(taylor, {"Time/End time=8e-6"});
+  scene.write_frames = false;
+  scene.quiet = true;
+  std::vector<sph::Particles<2>> finals;
+  for (int threads : {1, 2}) {
+    scene.threads = threads;
+    scene.output_dir = (fs::temp_directory_path() / ("impact_threads_" + std::to_string(threads))).string();
+    app::Simulation<2> sim(scene);
+    sim.run();
+    EXPECT_EQ(omp_get_max_threads(), threads);
+    finals.push_back(sim.system().particles());
+  }
+  const auto& a = finals[0];
+  const auto& b = finals[1];
+  ASSERT_EQ(a.n_real, b.n_real);
+  const std::size_t n = a.n_real;
+  EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), n * sizeof(a.x[0])), 0);
+  EXPECT_EQ(std::memcmp(a.v.data(), b.v.data(), n * sizeof(a.v[0])), 0);
+  EXPECT_EQ(std::memcmp(a.rho.data(), b.rho.data(), n * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(a.e.data(), b.e.data(), n * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(a.h.data(), b.h.data(), n * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(a.eps_p.data(), b.eps_p.data(), n * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(a.s.data(), b.s.data(), n * sizeof(a.s[0])), 0);
+  // and the run did something: the plate is deforming plastically
+  double eps_max = 0;
+  for (std::size_t i = 0; i < n; ++i) eps_max = std::max(eps_max, a.eps_p[i]);
+  EXPECT_GT(eps_max, 0.01);
+}

@@ -1,0 +1,71 @@
+/**
+ * @file tests/test_kernel.cc
+ * @brief The cubic spline integrates to 1, has zero first moment, and its derivative is dW/dr.
+ */
+#include "sph/kernel.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+
+namespace {
+
+/// Midpoint-rule moments of W(|x|, h) over the support, on a grid of n cells per axis.
+template <int dim>
+std::pair<double, Eigen::Matrix<double, dim, 1>> moments(double h, int n) {
+  using K = sph::CubicSpline<dim>;
+  const double a = K::support * h, dx = 2 * a / n;
+  double m0 = 0;
+  Eigen::Matrix<double, dim, 1> m1 = Eigen::Matrix<double, dim, 1>::Zero();
+  long total = 1;
+  for (int d = 0; d < dim; ++d) total *= n;
+  for (long k = 0; k < total; ++k) {
+    Eigen::Matrix<double, dim, 1> x;
+    long rest = k;
+    for (int d = 0; d < dim; ++d) {
+      x[d] = -a + (double(rest % n) + 0.37) * dx; // off-centre: the grid is not symmetric
+      rest /= n;
+    }
+    const double w = K::value(x.norm(), h) * std::pow(dx, dim);
+    m0 += w;
+    m1 += w * x;
+  }
+  return {m0, m1};
+}
+
+} // namespace
+
+TEST(CubicSpline, IntegratesToOne) {
+  EXPECT_NEAR(moments<1>(0.7, 20000).first, 1.0, 1e-6);
+  EXPECT_NEAR(moments<2>(0.7, 1000).first, 1.0, 1e-4);
+  EXPECT_NEAR(moments<3>(0.7, 160).first, 1.0, 2e-3);
+}
+
+TEST(CubicSpline, ZeroFirstMoment) {
+  // the grid is shifted by 0.37 cells, so only the kernel's symmetry makes these small
+  EXPECT_LT(moments<1>(0.7, 20000).second.norm(), 1e-6);
+  EXPECT_LT(moments<2>(0.7, 1000).second.norm(), 1e-4);
+  EXPECT_LT(moments<3>(0.7, 160).second.norm(), 2e-3);
+}
+
+TEST(CubicSpline, DerivativeMatchesFiniteDifference) {
+  using K = sph::CubicSpline<2>;
+  const double h = 0.3;
+  for (double r = 0.01; r < 0.6; r += 0.0137) {
+    const double d = 1e-7;
+    const double fd = (K::value(r + d, h) - K::value(r - d, h)) / (2 * d);
+    EXPECT_NEAR(K::derivative(r, h), fd, 1e-6 * std::abs(K::norm(h) / h)) << "r " << r;
+  }
+  EXPECT_EQ(K::value(2 * h, h), 0.0);
+  EXPECT_EQ(K::derivative(2 * h, h), 0.0);
+}
+
+TEST(CubicSpline, SameAsThePapersForm) {
+  // Liu, Liu & Lam (2006) Eq. (12) in 2D: 15 / (7 pi h^2) (2/3 - q^2 + q^3 / 2), (2 - q)^3 / 6
+  const double h = 1.3;
+  for (double q = 0; q < 2; q += 0.05) {
+    const double paper = 15.0 / (7.0 * M_PI * h * h) *
+                         (q < 1 ? 2.0 / 3.0 - q * q + 0.5 * q * q * q : std::pow(2 - q, 3) / 6.0);
+    EXPECT_NEAR(sph::CubicSpline<2>::value(q * h, h), paper, 1e-14);
+  }
+}

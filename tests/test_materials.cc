@@ -1,0 +1,146 @@
+/**
+ * @file tests/test_materials.cc
+ * @brief Unit tests of materials/: EOS values and sound speeds, radial return, Jaumann objectivity,
+ *        Johnson–Cook limits.
+ */
+#include "materials/eos.h"
+#include "materials/strength.h"
+#include "materials/stress_update.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+
+using namespace materials;
+
+namespace {
+// Armco iron of the Taylor plate (PySPH's taylor_bar.py values)
+MieGruneisen iron() { return MieGruneisen(7850.0, 3630.0, 1.8, 1.81); }
+
+/// c^2 = dp/drho along an isentrope (de = p / rho^2 drho), by central differences.
+double isentropic_c2(const EquationOfState& eos, double rho, double e) {
+  const double p = eos.evaluate(rho, e).p;
+  const double d = 1e-6 * rho;
+  const double de = p / (rho * rho) * d;
+  return (eos.evaluate(rho + d, e + de).p - eos.evaluate(rho - d, e - de).p) / (2 * d);
+}
+} // namespace
+
+TEST(MieGruneisen, ValuesAgainstHandComputed) {
+  const auto eos = iron();
+  // rho = 1.1 rho0, e = 1e5 J/kg: mu = 0.1, p_H = k0 0.11 / 0.92^2, p = p_H (1 - 0.0905) + 1.81 rho e
+  EXPECT_NEAR(eos.evaluate(1.1 * 7850.0, 1e5).p, 1.3789448752e10, 1e-9 * 1.4e10);
+  // tension: rho = 0.95 rho0, e = 2e4: p_H = k0 (-0.05)
+  EXPECT_NEAR(eos.evaluate(0.95 * 7850.0, 2e4).p, -5.1360017296e9, 1e-9 * 5.2e9);
+  // reference state: zero pressure, bulk sound speed c0
+  EXPECT_DOUBLE_EQ(eos.evaluate(7850.0, 0.0).p, 0.0);
+  EXPECT_NEAR(eos.evaluate(7850.0, 0.0).c, 3630.0, 1e-9);
+}
+
+TEST(MieGruneisen, SoundSpeedMatchesFiniteDifference) {
+  const auto eos = iron();
+  // (not at eta = 1 itself: the Hugoniot's second derivative jumps there, checked above)
+  for (double eta : {0.9, 0.97, 0.999, 1.001, 1.05, 1.2, 1.5})
+    for (double e : {0.0, 1e4, 1e5, 1e6}) {
+      const double rho = eta * 7850.0;
+      const double c = eos.evaluate(rho, e).c;
+      EXPECT_NEAR(c * c, isentropic_c2(eos, rho, e), 1e-6 * c * c) << "eta " << eta << " e " << e;
+    }
+}
+
+TEST(OtherEos, ValuesAndSoundSpeeds) {
+  IdealGas gas(1.4, 1.0);
+  EXPECT_DOUBLE_EQ(gas.evaluate(2.0, 2.5).p, 0.4 * 2.0 * 2.5);
+  EXPECT_NEAR(gas.evaluate(2.0, 2.5).c, std::sqrt(1.4 * 2.0 / 2.0), 1e-14);
+  StiffenedGas water(4.4, 6e8, 1000.0);
+  EXPECT_DOUBLE_EQ(water.evaluate(1000.0, 1e5).p, 3.4 * 1000.0 * 1e5 - 4.4 * 6e8);
+  LinearEos lin(1000.0, 1500.0);
+  EXPECT_DOUBLE_EQ(lin.evaluate(1010.0, 0.0).p, 1500.0 * 1500.0 * 10.0);
+  for (const EquationOfState* eos : {static_cast<const EquationOfState*>(&gas),
+                                     static_cast<const EquationOfState*>(&water),
+                                     static_cast<const EquationOfState*>(&lin)}) {
+    const double rho = 1.07 * eos->reference_density(), e = 1e6;
+    const double c = eos->evaluate(rho, e).c;
+    EXPECT_NEAR(c * c, isentropic_c2(*eos, rho, e), 1e-6 * c * c) << eos->name();
+  }
+}
+
+TEST(Eos, NonPhysicalInputIsReportedNotClamped) {
+  const auto eos = iron();
+  EXPECT_THROW(eos.evaluate(0.0, 0.0), NonPhysicalState);
+  EXPECT_THROW(eos.evaluate(-1.0, 0.0), NonPhysicalState);
+  EXPECT_THROW(eos.evaluate(7850.0, std::numeric_limits<double>::quiet_NaN()), NonPhysicalState);
+  EXPECT_THROW(eos.evaluate(std::numeric_limits<double>::infinity(), 0.0), NonPhysicalState);
+  // beyond the Hugoniot's singularity mu = 1 / (s - 1)
+  EXPECT_THROW(eos.evaluate(7850.0 * 2.3, 0.0), NonPhysicalState);
+  IdealGas gas(1.4, 1.0);
+  EXPECT_THROW(gas.evaluate(0.0, 1.0), NonPhysicalState);
+}
+
+TEST(RadialReturn, LandsExactlyOnTheYieldSurface) {
+  Mat3 s;
+  s << 3e8, 1e8, -2e7, 1e8, -1e8, 5e7, -2e7, 5e7, -2e8;
+  const double y = 2e8, g = 80e9;
+  const double seq0 = von_mises(s);
+  ASSERT_GT(seq0, y);
+  const Mat3 direction = s / seq0;
+  const double d_eps = radial_return(s, y, g);
+  EXPECT_NEAR(von_mises(s), y, 1e-12 * y);
+  EXPECT_NEAR(d_eps, (seq0 - y) / (3 * g), 1e-15);
+  EXPECT_LT((s / von_mises(s) - direction).norm(), 1e-14); // the flow direction is kept
+  // an elastic state is left alone
+  Mat3 small = 0.1 * s;
+  const Mat3 before = small;
+  EXPECT_EQ(radial_return(small, y, g), 0.0);
+  EXPECT_EQ(small, before);
+}
+
+TEST(Jaumann, RigidRotationKeepsInvariants) {
+  // a stressed point spun rigidly (L = W, D = 0) for a quarter turn must end as Q s0 Q^T
+  Mat3 s0;
+  s0 << 2e8, 5e7, 0, 5e7, -1.5e8, 3e7, 0, 3e7, -5e7;
+  const double omega = 1e4; // rad/s about z
+  Mat3 L = Mat3::Zero();
+  L(0, 1) = -omega;
+  L(1, 0) = omega;
+  const double t_end = 0.5 * M_PI / omega;
+  const int steps = 2000;
+  const double dt = t_end / steps;
+  Mat3 s = s0;
+  for (int k = 0; k < steps; ++k) { // RK4 on ds/dt = jaumann_rate(s, L, G)
+    const Mat3 k1 = jaumann_rate(s, L, 80e9);
+    const Mat3 k2 = jaumann_rate(s + 0.5 * dt * k1, L, 80e9);
+    const Mat3 k3 = jaumann_rate(s + 0.5 * dt * k2, L, 80e9);
+    const Mat3 k4 = jaumann_rate(s + dt * k3, L, 80e9);
+    s += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  const Mat3 q = Eigen::AngleAxisd(omega * t_end, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  EXPECT_LT((s - q * s0 * q.transpose()).norm(), 1e-9 * s0.norm());
+  EXPECT_NEAR(von_mises(s), von_mises(s0), 1e-10 * von_mises(s0));
+  EXPECT_NEAR(s.determinant(), s0.determinant(), 1e-9 * std::abs(s0.determinant()));
+  EXPECT_NEAR(s.trace(), 0.0, 1e-6);
+}
+
+TEST(Jaumann, ShearTermIsTwiceShearModulusTimesDeviatoricRate) {
+  Mat3 L = Mat3::Zero();
+  L(0, 0) = -1e3; // uniaxial compression rate
+  const Mat3 rate = jaumann_rate(Mat3::Zero(), L, 45e9);
+  EXPECT_NEAR(rate(0, 0), 2 * 45e9 * (-1e3 * 2.0 / 3.0), 1e-12 * 6e13);
+  EXPECT_NEAR(rate(1, 1), 2 * 45e9 * (1e3 / 3.0), 1e-12 * 6e13);
+  EXPECT_NEAR(rate.trace(), 0.0, 1e-12 * 6e13);
+}
+
+TEST(JohnsonCook, ReducesToAAtReferenceState) {
+  JohnsonCook jc({80e9, 175e6, 380e6, 0.32, 0.06, 0.55, 273.0, 1811.0, 1.0});
+  EXPECT_DOUBLE_EQ(jc.yield_stress({0.0, 1.0, 273.0}), 175e6);
+  // rates below the reference do not soften
+  EXPECT_DOUBLE_EQ(jc.yield_stress({0.0, 1e-3, 273.0}), 175e6);
+  // hardening, rate and thermal factors, each against its closed form
+  EXPECT_NEAR(jc.yield_stress({0.5, 1.0, 273.0}), 175e6 + 380e6 * std::pow(0.5, 0.32), 1e-3);
+  EXPECT_NEAR(jc.yield_stress({0.0, 1e4, 273.0}), 175e6 * (1 + 0.06 * std::log(1e4)), 1e-3);
+  const double t_star = (1000.0 - 273.0) / (1811.0 - 273.0);
+  EXPECT_NEAR(jc.yield_stress({0.0, 1.0, 1000.0}), 175e6 * (1 - std::pow(t_star, 0.55)), 1e-3);
+  EXPECT_DOUBLE_EQ(jc.yield_stress({0.0, 1.0, 2000.0}), 0.0); // melted
+}
