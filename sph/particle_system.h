@@ -35,7 +35,7 @@ struct SphOptions {
   double eta2 = 0.01;      ///< the 0.01 h^2 that keeps mu_ij finite at small r
   bool variable_h = true;  ///< evolve h by Eq. (11)
   double cfl = 0.3;        ///< Courant number of the time step
-  double neighbour_skin = 0.2; ///< Verlet skin of the neighbour lists, fraction of the support
+  double neighbour_skin = 0.1; ///< Verlet skin of the neighbour lists, fraction of the support
 };
 
 /// A rigid, frictionless wall: the half-space (x - point) . normal < 0 is solid; normal points

@@ -8,7 +8,7 @@ import math
 import sys
 
 from paraview.simple import (ColorBy, GetActiveViewOrCreate, GetAnimationScene, GetColorTransferFunction,
-                             GetDisplayProperties, OpenDataFile, Render, ResetCamera, SaveScreenshot, Show,
+                             GetDisplayProperties, GetScalarBar, OpenDataFile, Render, ResetCamera, SaveScreenshot, Show,
                              UpdatePipeline)
 from paraview import servermanager
 
@@ -61,6 +61,11 @@ lut = GetColorTransferFunction("plastic_strain")
 lut.ApplyPreset("Viridis (matplotlib)", True)
 lut.RescaleTransferFunction(0.0, max(eps[1], 1e-6))
 display.SetScalarBarVisibility(view, True)
+bar = GetScalarBar(lut, view)
+bar.Title = "plastic strain"
+bar.ComponentTitle = ""
+bar.TitleColor = [0, 0, 0]
+bar.LabelColor = [0, 0, 0]
 view.CameraPosition = [0, 0.011, 0.08]
 view.CameraFocalPoint = [0, 0.011, 0]
 view.CameraViewUp = [0, 1, 0]
