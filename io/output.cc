@@ -6,6 +6,8 @@
 
 #include "materials/tensor.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <deal.II/base/data_out_base.h>
 
 #include <vtkCellArray.h>
@@ -118,6 +120,31 @@ void FrameWriter::write(const sph::ParticleSystem<dim>& system, double time, lon
     origin->SetValue(k, p.origin[i]);
   }
   auto* pd = poly->GetPointData();
+  if (!p.H.empty()) {
+    // the smoothing tensor, 3x3 (in 2D padded with the smallest in-plane axis, so that ParaView's
+    // Tensor Glyph draws a flat ellipsoid), and its eigenvalues, smallest first
+    vtkNew<vtkDoubleArray> tensor, eig;
+    tensor->SetName("H_tensor_m");
+    tensor->SetNumberOfComponents(9);
+    tensor->SetNumberOfTuples(vtkIdType(n));
+    eig->SetName("H_eigenvalues_m");
+    eig->SetNumberOfComponents(3);
+    eig->SetNumberOfTuples(vtkIdType(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      Eigen::SelfAdjointEigenSolver<sph::MatD<dim>> es;
+      es.computeDirect(p.H[i]);
+      double t[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, l[3] = {0, 0, 0};
+      for (int a = 0; a < dim; ++a) {
+        l[a] = es.eigenvalues()[a];
+        for (int b = 0; b < dim; ++b) t[3 * a + b] = p.H[i](a, b);
+      }
+      for (int a = dim; a < 3; ++a) t[3 * a + a] = l[a] = es.eigenvalues()[0];
+      tensor->SetTuple(vtkIdType(i), t);
+      eig->SetTuple(vtkIdType(i), l);
+    }
+    pd->AddArray(tensor);
+    pd->AddArray(eig);
+  }
   for (vtkDataArray* a : {static_cast<vtkDataArray*>(rho), static_cast<vtkDataArray*>(pres),
                           static_cast<vtkDataArray*>(vel), static_cast<vtkDataArray*>(dev),
                           static_cast<vtkDataArray*>(vm), static_cast<vtkDataArray*>(eps),

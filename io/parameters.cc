@@ -20,7 +20,7 @@ namespace Patterns = dealii::Patterns;
 
 namespace {
 
-const char* method_names = "sph";
+const char* method_names = "sph|asph";
 const char* eos_names = "mie_gruneisen|ideal_gas|stiffened_gas|linear";
 const char* strength_names = "none|elastic_perfectly_plastic|johnson_cook";
 
@@ -119,7 +119,15 @@ void declare_all(ParameterHandler& ph, const Counts& n) {
                    "h = factor x initial particle spacing");
   ph.declare_entry("Viscosity alpha", "1", Patterns::Double(0, 10));
   ph.declare_entry("Viscosity beta", "1", Patterns::Double(0, 10));
-  ph.declare_entry("Variable smoothing length", "true", Patterns::Bool(), "evolve h by Eq. (11)");
+  ph.declare_entry("Variable smoothing length", "true", Patterns::Bool(), "SPH: evolve h by Eq. (11)");
+  ph.declare_entry("G smoothing interval", "2", Patterns::Integer(0),
+                   "ASPH: smooth the G = H^-1 field every this many steps (0: never)");
+  ph.declare_entry("Minimum smoothing length factor", "0.1", Patterns::Double(1e-3, 1),
+                   "ASPH: smallest eigenvalue of H, in units of the initial h");
+  ph.declare_entry("Maximum smoothing length factor", "10", Patterns::Double(1, 1e3),
+                   "ASPH: largest eigenvalue of H, in units of the initial h");
+  ph.declare_entry("Maximum anisotropy", "10", Patterns::Double(1, 1e3),
+                   "ASPH: largest / smallest eigenvalue of H");
   ph.leave_subsection();
   for (int k = 1; k <= n.materials; ++k) {
     ph.enter_subsection("Material " + std::to_string(k));
@@ -348,7 +356,8 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   sc.name = ph.get("Scene");
   sc.variant = ph.get("Variant");
   sc.dim = int(ph.get_integer("Dimension"));
-  sc.method = problems::Method::sph;
+  sc.method = ph.get("Method") == "asph" ? problems::Method::asph : problems::Method::sph;
+  sc.sph.asph = sc.method == problems::Method::asph;
 
   ph.enter_subsection("Time");
   sc.end_time = ph.get_double("End time");
@@ -369,6 +378,10 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   sc.sph.alpha = ph.get_double("Viscosity alpha");
   sc.sph.beta = ph.get_double("Viscosity beta");
   sc.sph.variable_h = ph.get_bool("Variable smoothing length");
+  sc.sph.g_smoothing_interval = int(ph.get_integer("G smoothing interval"));
+  sc.sph.limits.min_factor = ph.get_double("Minimum smoothing length factor");
+  sc.sph.limits.max_factor = ph.get_double("Maximum smoothing length factor");
+  sc.sph.limits.max_anisotropy = ph.get_double("Maximum anisotropy");
   ph.leave_subsection();
 
   Reader reader(ph, file);

@@ -14,6 +14,8 @@ std::string to_string(Method m) {
   switch (m) {
   case Method::sph:
     return "sph";
+  case Method::asph:
+    return "asph";
   }
   return "unknown";
 }

@@ -14,6 +14,47 @@ namespace problems {
 
 namespace {
 
+/**
+ * The largest empty disc among the material near the wall, as its diameter over the initial spacing
+ * (a perfect square lattice gives sqrt 2). Centres are sampled on a grid of dx/4 in the band up to
+ * 3 dx above the wall; the disc radius is the distance to the nearest particle or its mirror image
+ * in the wall, and a centre counts only if material lies beyond the disc on the left, on the right
+ * and above (so the free surface and the flanks are not voids).
+ */
+double impact_end_void(const Scene& scene, const sph::Particles<2>& p) {
+  const auto walls = build_walls<2>(scene);
+  const sph::Vec<2> n = walls[0].normal.normalized(), t(-n[1], n[0]);
+  const double dx = body_spacing(scene.bodies[0]);
+  std::vector<sph::Vec<2>> local(p.n_real); // (lateral, height above the wall)
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    local[i] = {(p.x[i] - walls[0].point).dot(t), (p.x[i] - walls[0].point).dot(n)};
+    if (local[i][1] < 3 * dx) {
+      lo = std::min(lo, local[i][0]);
+      hi = std::max(hi, local[i][0]);
+    }
+  }
+  double best = 0;
+  const double step = 0.25 * dx;
+  for (double y = 0; y <= 3 * dx; y += step)
+    for (double x = lo; x <= hi; x += step) {
+      double r = std::numeric_limits<double>::infinity();
+      for (const auto& q : local) {
+        r = std::min(r, std::hypot(q[0] - x, q[1] - y));
+        r = std::min(r, std::hypot(q[0] - x, -q[1] - y)); // mirror image in the wall
+      }
+      if (2 * r <= best) continue;
+      bool left = false, right = false, above = false;
+      for (const auto& q : local) {
+        left |= q[0] < x - r && std::abs(q[1] - y) <= r;
+        right |= q[0] > x + r && std::abs(q[1] - y) <= r;
+        above |= q[1] > y + r && std::abs(q[0] - x) <= r;
+      }
+      if (left && right && above) best = 2 * r;
+    }
+  return best / dx;
+}
+
 template <int dim>
 Observables taylor_shape(const Scene& scene, const sph::Particles<dim>& p) {
   if (scene.walls.empty() || scene.bodies.empty() || p.n_real == 0) return {};
@@ -46,7 +87,9 @@ Observables taylor_shape(const Scene& scene, const sph::Particles<dim>& p) {
     }
     width = 2 * r_max + dx;
   }
-  return {{"final_height_m", top + 0.5 * dx}, {"final_width_m", width}};
+  Observables out = {{"final_height_m", top + 0.5 * dx}, {"final_width_m", width}};
+  if constexpr (dim == 2) out.push_back({"impact_end_void_over_spacing", impact_end_void(scene, p)});
+  return out;
 }
 
 } // namespace

@@ -15,7 +15,7 @@
 
 namespace problems {
 
-enum class Method { sph };
+enum class Method { sph, asph };
 
 /// A body of particles on a lattice.
 struct BodySpec {

@@ -26,10 +26,12 @@ std::uint64_t key_of(const std::array<std::int64_t, dim>& c) {
 
 template <int dim>
 void NeighbourSearch<dim>::build(const std::vector<Vec<dim>>& x, std::size_t n_query,
-                                 double radius) {
+                                 const std::vector<double>& radii) {
   const std::size_t n = x.size();
   lists_.resize(n_query);
   if (n == 0) return;
+  double radius = 0;
+  for (double r : radii) radius = std::max(radius, r);
   if (!(radius > 0.0) || !std::isfinite(radius))
     throw std::invalid_argument("neighbour search: non-positive or non-finite search radius");
 
@@ -57,7 +59,11 @@ void NeighbourSearch<dim>::build(const std::vector<Vec<dim>>& x, std::size_t n_q
 
   // positions in sorted order, so a row of cells is read contiguously
   sorted_x_.resize(n);
-  for (std::size_t k = 0; k < n; ++k) sorted_x_[k] = x[sorted_[k].second];
+  sorted_r_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    sorted_x_[k] = x[sorted_[k].second];
+    sorted_r_[k] = radii[sorted_[k].second];
+  }
   // occupied cells: [cell_begin_[c], cell_begin_[c + 1]) in sorted_
   cell_begin_.clear();
   for (std::size_t k = 0; k < n; ++k)
@@ -65,7 +71,6 @@ void NeighbourSearch<dim>::build(const std::vector<Vec<dim>>& x, std::size_t n_q
   const std::size_t n_cells = cell_begin_.size();
   cell_begin_.push_back(n);
 
-  const double r2 = radius * radius;
   // Cells that differ only in the last coordinate by -1, 0, +1 have consecutive keys, so the
   // 3^dim neighbour cells are 3^(dim-1) contiguous runs of sorted_.
   constexpr int n_rows = dim == 1 ? 1 : (dim == 2 ? 3 : 9);
@@ -96,9 +101,12 @@ void NeighbourSearch<dim>::build(const std::vector<Vec<dim>>& x, std::size_t n_q
       auto& list = lists_[i];
       list.clear();
       const Vec<dim> xi = sorted_x_[a];
+      const double ri = sorted_r_[a];
       for (int r = 0; r < n_rows; ++r)
-        for (std::size_t k = run_begin[r]; k < run_end[r]; ++k)
-          if (k != a && (xi - sorted_x_[k]).squaredNorm() < r2) list.push_back(sorted_[k].second);
+        for (std::size_t k = run_begin[r]; k < run_end[r]; ++k) {
+          const double rk = std::max(ri, sorted_r_[k]);
+          if (k != a && (xi - sorted_x_[k]).squaredNorm() < rk * rk) list.push_back(sorted_[k].second);
+        }
     }
   }
 }
@@ -112,22 +120,25 @@ std::size_t NeighbourSearch<dim>::pair_count() const {
 
 template <int dim>
 std::vector<std::vector<int>> brute_force_neighbours(const std::vector<Vec<dim>>& x,
-                                                     std::size_t n_query, double radius) {
+                                                     std::size_t n_query,
+                                                     const std::vector<double>& radius) {
   std::vector<std::vector<int>> out(n_query);
   for (std::size_t i = 0; i < n_query; ++i)
-    for (std::size_t j = 0; j < x.size(); ++j)
-      if (j != i && (x[i] - x[j]).squaredNorm() < radius * radius) out[i].push_back(int(j));
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      const double r = std::max(radius[i], radius[j]);
+      if (j != i && (x[i] - x[j]).squaredNorm() < r * r) out[i].push_back(int(j));
+    }
   return out;
 }
 
 template class NeighbourSearch<1>;
 template class NeighbourSearch<2>;
 template class NeighbourSearch<3>;
-template std::vector<std::vector<int>> brute_force_neighbours<1>(const std::vector<Vec<1>>&,
-                                                                 std::size_t, double);
-template std::vector<std::vector<int>> brute_force_neighbours<2>(const std::vector<Vec<2>>&,
-                                                                 std::size_t, double);
-template std::vector<std::vector<int>> brute_force_neighbours<3>(const std::vector<Vec<3>>&,
-                                                                 std::size_t, double);
+template std::vector<std::vector<int>> brute_force_neighbours<1>(
+    const std::vector<Vec<1>>&, std::size_t, const std::vector<double>&);
+template std::vector<std::vector<int>> brute_force_neighbours<2>(
+    const std::vector<Vec<2>>&, std::size_t, const std::vector<double>&);
+template std::vector<std::vector<int>> brute_force_neighbours<3>(
+    const std::vector<Vec<3>>&, std::size_t, const std::vector<double>&);
 
 } // namespace sph

@@ -21,9 +21,14 @@ class NeighbourSearch {
 public:
   /**
    * Rebuild the lists: for each of the first n_query points, every point j != i of all n points with
-   * |x_i - x_j| < radius. The radius must bound every pair's kernel support.
+   * |x_i - x_j| < max(radius_i, radius_j). The radii must bound every pair's kernel support.
    */
-  void build(const std::vector<Vec<dim>>& x, std::size_t n_query, double radius);
+  void build(const std::vector<Vec<dim>>& x, std::size_t n_query, const std::vector<double>& radius);
+
+  /// The same with one radius for all.
+  void build(const std::vector<Vec<dim>>& x, std::size_t n_query, double radius) {
+    build(x, n_query, std::vector<double>(x.size(), radius));
+  }
 
   const std::vector<int>& neighbours(std::size_t i) const { return lists_[i]; }
 
@@ -33,6 +38,7 @@ public:
 private:
   std::vector<std::pair<std::uint64_t, int>> sorted_; ///< (cell key, particle), by key
   std::vector<Vec<dim>> sorted_x_;                     ///< positions in that order
+  std::vector<double> sorted_r_;                       ///< radii in that order
   std::vector<std::size_t> cell_begin_;                ///< first entry of each occupied cell
   std::vector<std::vector<int>> lists_;
 };
@@ -40,6 +46,7 @@ private:
 /// All pairs by brute force, for tests.
 template <int dim>
 std::vector<std::vector<int>> brute_force_neighbours(const std::vector<Vec<dim>>& x,
-                                                     std::size_t n_query, double radius);
+                                                     std::size_t n_query,
+                                                     const std::vector<double>& radius);
 
 } // namespace sph

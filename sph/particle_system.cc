@@ -48,6 +48,66 @@ ParticleSystem<dim>::ParticleSystem(std::vector<materials::Material> materials,
                                   std::to_string(p_.material[i]) + ", but the scene has " +
                                   std::to_string(materials_.size()) + " materials");
   r_.resize(p_.n_real);
+  if (opt_.asph) {
+    if (p_.H.size() != p_.size()) {
+      p_.H.resize(p_.size());
+      for (std::size_t i = 0; i < p_.size(); ++i) p_.H[i] = p_.h[i] * MatD<dim>::Identity();
+    }
+    r_.resize_tensor(p_.n_real);
+    h_lo_.resize(p_.n_real);
+    h_hi_.resize(p_.n_real);
+    for (std::size_t i = 0; i < p_.n_real; ++i) limit_tensor(i);
+  } else {
+    p_.H.clear();
+  }
+}
+
+template <int dim>
+void ParticleSystem<dim>::limit_tensor(std::size_t i) {
+  const auto [lo, hi] = limit_smoothing_tensor<dim>(p_.H[i], p_.h[i], opt_.limits);
+  h_lo_[i] = lo;
+  h_hi_[i] = hi;
+}
+
+template <int dim>
+double ParticleSystem<dim>::reach_length(std::size_t i) const {
+  return opt_.asph ? h_hi_[i] : p_.h[i];
+}
+
+template <int dim>
+void ParticleSystem<dim>::update_inverse_tensors() {
+  const long n = long(p_.size());
+  G_.resize(std::size_t(n));
+  det_g_.resize(std::size_t(n));
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    G_[i] = p_.H[i].inverse();
+    det_g_[i] = std::abs(G_[i].determinant());
+  }
+}
+
+template <int dim>
+void ParticleSystem<dim>::smooth_tensor_field() {
+  const long n = long(p_.n_real);
+  TensorSmoothing<dim> sm{G_.data(), det_g_.data()};
+  std::vector<MatD<dim>> smoothed(p_.n_real);
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const double w_self = vol_[i] * sm.value(int(i), int(i), Vec<dim>::Zero());
+    MatD<dim> sum = w_self * G_[i];
+    double norm = w_self;
+    for (const int j : search_.neighbours(i)) {
+      const double w = vol_[j] * sm.value(int(i), j, p_.x[i] - p_.x[j]);
+      sum += w * G_[j];
+      norm += w;
+    }
+    smoothed[i] = sum / norm;
+  }
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    p_.H[i] = smoothed[i].inverse();
+    limit_tensor(std::size_t(i));
+  }
 }
 
 template <int dim>
@@ -83,12 +143,16 @@ void ParticleSystem<dim>::evaluate_eos() {
 }
 
 template <int dim>
-bool ParticleSystem<dim>::lists_valid(double h_max) const {
+bool ParticleSystem<dim>::lists_valid() const {
   if (x_at_build_.size() != p_.n_real) return false;
   double d2 = 0;
   for (std::size_t i = 0; i < p_.n_real; ++i) d2 = std::max(d2, (p_.x[i] - x_at_build_[i]).squaredNorm());
-  // a pair can close by twice the largest displacement; it must still lie beyond any support
-  return search_radius_ - 2.0 * std::sqrt(d2) >= CubicSpline<dim>::support * h_max;
+  // A pair left out had r >= max(R_i, R_j) at the build and can have closed by twice the largest
+  // displacement since; it still lies outside both supports while 2 h_k + 2 d_max <= R_k for all k.
+  const double closing = 2.0 * std::sqrt(d2);
+  for (std::size_t i = 0; i < p_.n_real; ++i)
+    if (CubicSpline<dim>::support * reach_length(i) + closing > list_radius_[i]) return false;
+  return true;
 }
 
 template <int dim>
@@ -116,6 +180,10 @@ void ParticleSystem<dim>::make_ghosts(bool rebuild, double reach) {
     p_.x[g] = p_.x[i] - 2.0 * d * wall.normal;
     p_.v[g] = P.template topLeftCorner<dim, dim>() * p_.v[i];
     p_.s[g] = P * p_.s[i] * P;
+    if (opt_.asph) {
+      const MatD<dim> Pd = P.template topLeftCorner<dim, dim>();
+      p_.H[g] = Pd * p_.H[i] * Pd;
+    }
   }
 }
 
@@ -126,45 +194,61 @@ void ParticleSystem<dim>::compute_rates() {
 
   // Verlet lists: the candidate lists (and the ghost set) are built with a skin and kept until a
   // particle could have crossed it; the exact support test is in the pair loop below.
-  double h_max = 0;
-  for (std::size_t i = 0; i < p_.n_real; ++i) h_max = std::max(h_max, p_.h[i]);
-  const bool rebuild = !lists_valid(h_max);
-  if (rebuild) search_radius_ = Kernel::support * h_max * (1.0 + opt_.neighbour_skin);
+  const bool rebuild = !lists_valid();
+  if (rebuild) {
+    list_radius_.resize(p_.n_real);
+    search_radius_ = 0;
+    for (std::size_t i = 0; i < p_.n_real; ++i) {
+      list_radius_[i] = Kernel::support * reach_length(i) * (1.0 + opt_.neighbour_skin);
+      search_radius_ = std::max(search_radius_, list_radius_[i]);
+    }
+  }
   make_ghosts(rebuild, search_radius_);
   if (rebuild) {
-    search_.build(p_.x, p_.n_real, search_radius_);
+    list_radius_.resize(p_.size());
+    for (std::size_t g = p_.n_real; g < p_.size(); ++g) list_radius_[g] = list_radius_[ghost_source_[g - p_.n_real][0]];
+    search_.build(p_.x, p_.n_real, list_radius_);
     x_at_build_.assign(p_.x.begin(), p_.x.begin() + long(p_.n_real));
     ++list_builds_;
   }
   const std::size_t n_all = p_.size();
 
-  // per-particle factors of the pair sums
   // ghosts: their stress factors from their (mirrored) state
   sig_.resize(n_all);
   vol_.resize(n_all);
-  auto& sig = sig_;
   for (std::size_t i = p_.n_real; i < n_all; ++i) {
-    sig[i] = stress_over_rho2<dim>(p_.p[i], p_.s[i], p_.rho[i]);
+    sig_[i] = stress_over_rho2<dim>(p_.p[i], p_.s[i], p_.rho[i]);
     vol_[i] = p_.m[i] / p_.rho[i];
   }
 
+  if (opt_.asph) {
+    update_inverse_tensors();
+    pair_loop(TensorSmoothing<dim>{G_.data(), det_g_.data()});
+  } else {
+    pair_loop(ScalarSmoothing<dim>{p_.h.data()});
+  }
+}
+
+template <int dim>
+template <class Smoothing>
+void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
   const long n = long(p_.n_real);
+  const auto& sig = sig_;
   std::size_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (long i = 0; i < n; ++i) {
     const Vec<dim> xi = p_.x[i], vi = p_.v[i];
-    const double hi = p_.h[i], rhoi = p_.rho[i], ci = p_.c[i];
+    const double rhoi = p_.rho[i], ci = p_.c[i];
     double drho = 0, de = 0, max_mu = 0;
     Vec<dim> dv = Vec<dim>::Zero();
     MatD<dim> L = MatD<dim>::Zero();
     for (const int j : search_.neighbours(i)) {
       const Vec<dim> xij = xi - p_.x[j];
       const double r2 = xij.squaredNorm();
-      const double hij = 0.5 * (hi + p_.h[j]);
-      if (r2 >= Kernel::support * Kernel::support * hij * hij) continue;
+      Vec<dim> gradW;
+      double hij;
+      if (!smoothing.pair(int(i), j, xij, r2, gradW, hij)) continue;
       ++pairs;
-      const double r = std::sqrt(r2);
-      const Vec<dim> gradW = r > 0 ? Vec<dim>(Kernel::derivative(r, hij) / r * xij) : Vec<dim>::Zero();
       const Vec<dim> vij = vi - p_.v[j];
       const double mj = p_.m[j];
       const double v_dot_grad = vij.dot(gradW);
@@ -196,7 +280,12 @@ void ParticleSystem<dim>::compute_rates() {
     const auto& mat = materials_[p_.material[i]];
     r_.ds[i] = mat.has_strength() ? materials::jaumann_rate(p_.s[i], L3, mat.strength->shear_modulus())
                                   : Mat3::Zero();
-    r_.dh[i] = opt_.variable_h ? -hi / (dim * rhoi) * drho : 0.0;
+    if (opt_.asph) {
+      r_.dH[i] = smoothing_tensor_rate<dim>(p_.H[i], L);
+      r_.dh[i] = 0.0; // h keeps the initial smoothing length, the reference of H's limits
+    } else {
+      r_.dh[i] = opt_.variable_h ? -p_.h[i] / (dim * rhoi) * drho : 0.0;
+    }
   }
   pair_interactions_ = pairs;
 }
@@ -222,7 +311,9 @@ void ParticleSystem<dim>::advance(double dt) {
   e_half_.resize(n);
   h_half_.resize(n);
   s_half_.resize(n);
+  if (opt_.asph) H_half_.resize(n);
   const double hdt = 0.5 * dt;
+  const bool asph = opt_.asph;
 
   // Per particle, in one pass (one thread fork per stage keeps small runs fast):
   // first kick to the half step, radial return, drift, and the predicted end-of-step state
@@ -236,6 +327,11 @@ void ParticleSystem<dim>::advance(double dt) {
     p_.h[i] += hdt * r_.dh[i];
     p_.s[i] += hdt * r_.ds[i];
     return_to_yield(i, true);
+    if (asph) { // limited at the predicted and the final state, whose G the kernels use
+      H_half_[i] = p_.H[i] + hdt * r_.dH[i];
+      p_.H[i] = H_half_[i] + hdt * r_.dH[i];
+      limit_tensor(i);
+    }
     v_half_[i] = p_.v[i];
     rho_half_[i] = p_.rho[i];
     e_half_[i] = p_.e[i];
@@ -262,7 +358,14 @@ void ParticleSystem<dim>::advance(double dt) {
     p_.h[i] = h_half_[i] + hdt * r_.dh[i];
     p_.s[i] = s_half_[i] + hdt * r_.ds[i];
     return_to_yield(i, true);
+    if (asph) {
+      p_.H[i] = H_half_[i] + hdt * r_.dH[i];
+      limit_tensor(i);
+    }
   }
+  ++steps_;
+  if (asph && opt_.g_smoothing_interval > 0 && steps_ % opt_.g_smoothing_interval == 0)
+    smooth_tensor_field();
   evaluate_eos();
 }
 
@@ -274,11 +377,12 @@ TimeStepVote ParticleSystem<dim>::stable_time_step() const {
     const double g = mat.strength->shear_modulus();
     const double c_l = std::sqrt(p_.c[i] * p_.c[i] + 4.0 * g / (3.0 * p_.rho[i]));
     const double signal = c_l + 0.6 * (opt_.alpha * p_.c[i] + opt_.beta * r_.max_mu[i]);
-    const double dt_cfl = signal > 0 ? opt_.cfl * p_.h[i] / signal
+    const double h = step_length(i);
+    const double dt_cfl = signal > 0 ? opt_.cfl * h / signal
                                      : std::numeric_limits<double>::infinity();
     if (dt_cfl < vote.dt) vote = {dt_cfl, "CFL", long(i)};
     const double a = r_.dv[i].norm();
-    const double dt_acc = a > 0 ? opt_.cfl * std::sqrt(p_.h[i] / a)
+    const double dt_acc = a > 0 ? opt_.cfl * std::sqrt(h / a)
                                 : std::numeric_limits<double>::infinity();
     if (dt_acc < vote.dt) vote = {dt_acc, "acceleration", long(i)};
   }
@@ -295,6 +399,7 @@ void ParticleSystem<dim>::check_finite() const {
     else if (!std::isfinite(p_.e[i])) bad = "internal energy";
     else if (!std::isfinite(p_.h[i]) || !(p_.h[i] > 0)) bad = "smoothing length";
     else if (!p_.s[i].allFinite()) bad = "deviatoric stress";
+    else if (opt_.asph && !p_.H[i].allFinite()) bad = "smoothing tensor";
     else if (!std::isfinite(p_.p[i])) bad = "pressure";
     if (bad) {
       std::ostringstream msg;

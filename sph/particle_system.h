@@ -20,6 +20,7 @@
 #include "materials/material.h"
 #include "sph/neighbour_search.h"
 #include "sph/particles.h"
+#include "sph/smoothing.h"
 
 #include <array>
 #include <stdexcept>
@@ -36,6 +37,9 @@ struct SphOptions {
   bool variable_h = true;  ///< evolve h by Eq. (11)
   double cfl = 0.3;        ///< Courant number of the time step
   double neighbour_skin = 0.1; ///< Verlet skin of the neighbour lists, fraction of the support
+  bool asph = false;          ///< tensor smoothing H (ASPH) instead of scalar h
+  int g_smoothing_interval = 2; ///< ASPH: smooth the G field every this many steps (0: never)
+  SmoothingLimits limits;     ///< ASPH: eigenvalue and anisotropy limits of H
 };
 
 /// A rigid, frictionless wall: the half-space (x - point) . normal < 0 is solid; normal points
@@ -96,12 +100,16 @@ public:
   const Particles<dim>& particles() const { return p_; }
   const Rates<dim>& rates() const { return r_; }
   const std::vector<materials::Material>& materials() const { return materials_; }
+  const SphOptions& options() const { return opt_; }
+  /// The smoothing length that sets particle i's time step (ASPH: the smallest axis of H).
+  double step_length(std::size_t i) const { return opt_.asph ? h_lo_[i] : p_.h[i]; }
   std::size_t n_real() const { return p_.n_real; }
   std::size_t n_ghost() const { return p_.size() - p_.n_real; }
   /// Pair interactions (ordered pairs inside the kernel support) of the last evaluation.
   std::size_t pair_interactions() const { return pair_interactions_; }
   /// How often the neighbour lists were rebuilt.
   std::size_t list_builds() const { return list_builds_; }
+  std::size_t candidate_count() const { return search_.pair_count(); }
 
 private:
   void evaluate_eos();
@@ -109,8 +117,18 @@ private:
   /// and refreshed from its sources otherwise.
   void make_ghosts(bool rebuild, double reach);
   /// True while no pair can have come within the kernel support without being in the lists.
-  bool lists_valid(double h_max) const;
+  bool lists_valid() const;
   void compute_rates();
+  template <class Smoothing>
+  void pair_loop(const Smoothing& smoothing);
+  /// ASPH: G = H^-1 and |det G| of every particle (real and ghost).
+  void update_inverse_tensors();
+  /// ASPH: H of real particle i within its limits; records its smallest and largest eigenvalue.
+  void limit_tensor(std::size_t i);
+  /// ASPH: replace G by its kernel-weighted (Shepard) average over the neighbours.
+  void smooth_tensor_field();
+  /// Particle i's kernel reaches support x this (ASPH: the largest axis of H).
+  double reach_length(std::size_t i) const;
   /// Radial return of particle i's s; with `record`, the plastic strain and heating are kept.
   void return_to_yield(std::size_t i, bool record);
 
@@ -124,10 +142,15 @@ private:
   std::vector<std::array<int, 2>> ghost_source_; ///< (real particle, wall) of each ghost
   std::vector<Vec<dim>> x_at_build_;             ///< real positions when the lists were built
   double search_radius_ = 0;
+  std::vector<double> list_radius_; ///< per particle (real, then ghost) at the last build
   std::size_t list_builds_ = 0;
   std::vector<MatD<dim>> sig_; ///< (-p I + s) / rho^2 of every particle, for the pair loop
   std::vector<double> vol_;    ///< m / rho of every particle
-  double last_dt_ = 0;
+  long steps_ = 0;
+  std::vector<MatD<dim>> G_;      ///< ASPH: H^-1, real and ghost
+  std::vector<double> det_g_;     ///< ASPH: |det G|
+  std::vector<double> h_lo_, h_hi_; ///< ASPH: smallest and largest eigenvalue of H (real)
+  std::vector<MatD<dim>> H_half_;
 
   // the half-step state of the leapfrog
   std::vector<Vec<dim>> v_half_;

@@ -38,6 +38,7 @@ struct Particles {
   std::vector<double> T;     ///< temperature [K]
   std::vector<int> material; ///< index into the scene's materials
   std::vector<int> origin;   ///< -1: born a particle; otherwise the element it was converted from
+  std::vector<MatD<dim>> H; ///< ASPH smoothing tensor [m]; empty in SPH runs
   // --- derived each evaluation
   std::vector<double> p; ///< pressure [Pa]
   std::vector<double> c; ///< sound speed [m/s]
@@ -61,6 +62,7 @@ struct Particles {
     origin.resize(n, -1);
     p.resize(n);
     c.resize(n);
+    if (!H.empty()) H.resize(n);
   }
 
   /// Copy particle `from` into slot `to` (used to make ghosts).
@@ -78,6 +80,7 @@ struct Particles {
     origin[to] = origin[from];
     p[to] = p[from];
     c[to] = c[from];
+    if (!H.empty()) H[to] = H[from];
   }
 };
 
@@ -86,6 +89,7 @@ template <int dim>
 struct Rates {
   std::vector<Vec<dim>> dv;
   std::vector<double> drho, de, dh;
+  std::vector<MatD<dim>> dH; ///< ASPH only
   std::vector<Mat3> ds;
   std::vector<Mat3> grad_v;  ///< velocity gradient L (3x3 embedding), for strain rate and output
   std::vector<double> max_mu; ///< largest viscous mu_ij seen by the particle, for the time step
@@ -101,6 +105,7 @@ struct Rates {
     max_mu.resize(n);
     eq_rate.resize(n);
   }
+  void resize_tensor(std::size_t n) { dH.resize(n); }
 };
 
 } // namespace sph

@@ -1,7 +1,8 @@
 include(GoogleTest)
 
 # unit tests of the particle engine and materials: no deal.II
-add_executable(unit_tests test_materials.cc test_kernel.cc test_neighbours.cc test_conservation.cc)
+add_executable(unit_tests test_materials.cc test_kernel.cc test_neighbours.cc test_conservation.cc
+                          test_asph.cc)
 target_link_libraries(unit_tests PRIVATE problems sph materials GTest::gtest_main)
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -20,15 +21,21 @@ set_tests_properties(cli_missing_scene_exits_2 cli_bad_override_exits_2 PROPERTI
 
 # regression: the paper's scenes, run by the real executable, then checked
 set(IMPACT_TEST_OUTPUT ${PROJECT_BINARY_DIR}/test-output)
-add_test(NAME run_taylor_plate_sph
-         COMMAND impact run ${PROJECT_SOURCE_DIR}/problems/taylor_plate/sph.prm
-                 --output ${IMPACT_TEST_OUTPUT}/taylor_plate_sph --quiet)
-set_tests_properties(run_taylor_plate_sph PROPERTIES FIXTURES_SETUP taylor_plate_sph LABELS regression)
+foreach(variant sph asph)
+  add_test(NAME run_taylor_plate_${variant}
+           COMMAND impact run ${PROJECT_SOURCE_DIR}/problems/taylor_plate/${variant}.prm
+                   --output ${IMPACT_TEST_OUTPUT}/taylor_plate_${variant} --quiet)
+  set_tests_properties(run_taylor_plate_${variant} PROPERTIES
+                       FIXTURES_SETUP taylor_plate_${variant} LABELS regression)
+endforeach()
 
 add_executable(regression_tests test_regression.cc)
 target_link_libraries(regression_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 add_test(NAME regression_taylor_plate_sph COMMAND regression_tests --gtest_filter=TaylorPlate.Sph*)
 set_tests_properties(regression_taylor_plate_sph PROPERTIES FIXTURES_REQUIRED taylor_plate_sph
+                     ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
+add_test(NAME regression_taylor_plate_asph COMMAND regression_tests --gtest_filter=TaylorPlate.Asph*)
+set_tests_properties(regression_taylor_plate_asph PROPERTIES FIXTURES_REQUIRED taylor_plate_asph
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
 
 # ParaView opens the series and renders the last frame
@@ -41,4 +48,10 @@ if(PVBATCH AND XVFB_RUN)
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_sph/final_plastic_strain.png)
   set_tests_properties(paraview_taylor_plate_sph PROPERTIES FIXTURES_REQUIRED taylor_plate_sph
                        LABELS regression TIMEOUT 300)
+  add_test(NAME paraview_taylor_plate_asph_ellipses
+           COMMAND ${XVFB_RUN} -a ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_ellipses.py
+                   ${IMPACT_TEST_OUTPUT}/taylor_plate_asph/taylor_plate_asph.pvd
+                   ${IMPACT_TEST_OUTPUT}/taylor_plate_asph/final_ellipses.png)
+  set_tests_properties(paraview_taylor_plate_asph_ellipses PROPERTIES
+                       FIXTURES_REQUIRED taylor_plate_asph LABELS regression TIMEOUT 300)
 endif()

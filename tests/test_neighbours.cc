@@ -12,13 +12,16 @@
 namespace {
 
 template <int dim>
-void check_random_cloud(std::size_t n, double radius, unsigned seed) {
+void check_random_cloud(std::size_t n, double radius_max, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<sph::Vec<dim>> x(n);
   for (auto& p : x)
     for (int d = 0; d < dim; ++d) p[d] = u(rng);
   x[n / 2] = x[n / 3]; // a coincident pair
+  std::uniform_real_distribution<double> ur(0.3 * radius_max, radius_max);
+  std::vector<double> radius(n);
+  for (auto& r : radius) r = ur(rng); // each point its own reach, as ASPH particles have
   const std::size_t n_query = n - n / 5; // the rest play the ghosts: found, never queried
   sph::NeighbourSearch<dim> search;
   search.build(x, n_query, radius);

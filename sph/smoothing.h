@@ -1,0 +1,112 @@
+/**
+ * @file sph/smoothing.h
+ * @brief The two smoothing policies of the pair loop: scalar h (SPH) and tensor H = G^-1 (ASPH),
+ *        and the evolution and limits of H.
+ *
+ * The pair loop is a template on the policy, so an SPH run pays nothing for ASPH.
+ *
+ * SPH:  grad_i W_ij = W'(r, h_ij) x_ij / r with h_ij = (h_i + h_j) / 2.
+ * ASPH: W_i(r) = |det G_i| sigma_d f(|G_i r|) (Liu, Liu & Lam 2006, Eq. 16–18, with the -2 kappa of
+ *       Eq. 18), symmetrised as in Owen et al. (1998): W_ij = (W_i(x_ij) + W_j(x_ij)) / 2, so
+ *       grad_i W_ij = 1/2 sum_{k=i,j} |det G_k| sigma_d f'(|eta_k|) G_k eta_k / |eta_k|, eta_k = G_k x_ij,
+ *       which is odd in x_ij: pair forces stay antisymmetric. With G = I / h it is the SPH kernel.
+ */
+#pragma once
+
+#include "sph/kernel.h"
+#include "sph/particles.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+#include <vector>
+
+namespace sph {
+
+/// The pair's kernel gradient and its smoothing length along the pair, or false outside the support.
+template <int dim>
+struct ScalarSmoothing {
+  const double* h;
+
+  bool pair(int i, int j, const Vec<dim>& xij, double r2, Vec<dim>& grad, double& hij) const {
+    using K = CubicSpline<dim>;
+    hij = 0.5 * (h[i] + h[j]);
+    if (r2 >= K::support * K::support * hij * hij) return false;
+    const double r = std::sqrt(r2);
+    grad = r > 0 ? Vec<dim>(K::derivative(r, hij) / r * xij) : Vec<dim>::Zero();
+    return true;
+  }
+};
+
+template <int dim>
+struct TensorSmoothing {
+  const MatD<dim>* G;  ///< G = H^-1 of every particle
+  const double* det_g; ///< |det G|
+
+  /// Gradient of particle k's own kernel W_k at x (with respect to x); eta = G_k x, q = |eta|.
+  static Vec<dim> own_gradient(const MatD<dim>& g, double det, const Vec<dim>& eta, double q) {
+    using K = CubicSpline<dim>;
+    if (q <= 0 || q >= K::support) return Vec<dim>::Zero();
+    return (det * K::sigma() * K::df(q) / q) * (g * eta);
+  }
+
+  bool pair(int i, int j, const Vec<dim>& xij, double r2, Vec<dim>& grad, double& hij) const {
+    using K = CubicSpline<dim>;
+    const Vec<dim> eta_i = G[i] * xij, eta_j = G[j] * xij;
+    const double qi = eta_i.norm(), qj = eta_j.norm();
+    if (qi >= K::support && qj >= K::support) return false;
+    grad = 0.5 * (own_gradient(G[i], det_g[i], eta_i, qi) + own_gradient(G[j], det_g[j], eta_j, qj));
+    // smoothing length along the pair: r / |G r| for each, averaged
+    const double r = std::sqrt(r2);
+    hij = (qi > 0 && qj > 0) ? 0.5 * (r / qi + r / qj) : 1.0 / G[i].norm();
+    return true;
+  }
+
+  /// The symmetrised kernel value (for tests and the G smoothing).
+  double value(int i, int j, const Vec<dim>& xij) const {
+    using K = CubicSpline<dim>;
+    return 0.5 * (det_g[i] * K::sigma() * K::f((G[i] * xij).norm()) +
+                  det_g[j] * K::sigma() * K::f((G[j] * xij).norm()));
+  }
+};
+
+/**
+ * Rate of the smoothing tensor for a velocity gradient L (L_ab = dv_a/dx_b): the ellipse is frozen
+ * into the flow, eta = G r constant, i.e. dG/dt = -G L, kept symmetric by taking its rotation
+ * exactly and its stretch symmetrically. With D = sym(L), W = skew(L):
+ *   dG/dt = -(G D + D G) / 2 + W G - G W,   equivalently   dH/dt = (D H + H D) / 2 + W H - H W.
+ * A rigid spin turns the axes and keeps the eigenvalues; a stretch along an axis of H scales that axis.
+ */
+template <int dim>
+MatD<dim> smoothing_tensor_rate(const MatD<dim>& H, const MatD<dim>& L) {
+  const MatD<dim> D = 0.5 * (L + L.transpose());
+  const MatD<dim> W = 0.5 * (L - L.transpose());
+  return 0.5 * (D * H + H * D) + W * H - H * W;
+}
+
+/// Limits of H's eigenvalues, as multiples of the particle's initial h, and of its anisotropy.
+struct SmoothingLimits {
+  double min_factor = 0.1;    ///< smallest eigenvalue >= min_factor h0
+  double max_factor = 10.0;   ///< largest eigenvalue <= max_factor h0
+  double max_anisotropy = 10; ///< largest / smallest eigenvalue
+};
+
+/// Clamp H's eigenvalues (symmetrising it first); returns the smallest and largest after clamping.
+template <int dim>
+std::pair<double, double> limit_smoothing_tensor(MatD<dim>& H, double h0, const SmoothingLimits& lim) {
+  H = 0.5 * (H + H.transpose());
+  Eigen::SelfAdjointEigenSolver<MatD<dim>> es;
+  es.computeDirect(H, Eigen::EigenvaluesOnly); // closed form in 2D and 3D; vectors only if needed
+  Vec<dim> lambda = es.eigenvalues();
+  const double lo = lim.min_factor * h0, hi = lim.max_factor * h0;
+  const double floor = std::min(lambda.maxCoeff(), hi) / lim.max_anisotropy;
+  if (lambda.minCoeff() >= std::max(lo, floor) && lambda.maxCoeff() <= hi)
+    return {lambda.minCoeff(), lambda.maxCoeff()};
+  es.computeDirect(H, Eigen::ComputeEigenvectors);
+  lambda = es.eigenvalues();
+  for (int d = 0; d < dim; ++d) lambda[d] = std::clamp(lambda[d], std::max(lo, floor), hi);
+  H = es.eigenvectors() * lambda.asDiagonal() * es.eigenvectors().transpose();
+  return {lambda.minCoeff(), lambda.maxCoeff()};
+}
+
+} // namespace sph

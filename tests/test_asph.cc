@@ -1,0 +1,224 @@
+/**
+ * @file tests/test_asph.cc
+ * @brief ASPH: the tensor kernel's normalisation and first moment, its SPH limit, the evolution of
+ *        H under compression and rotation, and momentum conservation.
+ */
+#include "problems/builders.h"
+#include "sph/particle_system.h"
+#include "sph/smoothing.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+namespace {
+
+template <int dim>
+sph::MatD<dim> random_spd(std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> u(-1, 1), l(0.5, 2.0);
+  sph::MatD<dim> a; // random, orthogonalised below
+  for (int i = 0; i < dim; ++i)
+    for (int j = 0; j < dim; ++j) a(i, j) = u(rng);
+  Eigen::HouseholderQR<sph::MatD<dim>> qr(a);
+  const sph::MatD<dim> q = qr.householderQ();
+  sph::Vec<dim> lambda;
+  for (int d = 0; d < dim; ++d) lambda[d] = scale * l(rng);
+  return q * lambda.asDiagonal() * q.transpose();
+}
+
+/// Midpoint-rule integrals of W_i (one particle's own kernel, G = H^-1) and of grad W (x) x.
+template <int dim>
+std::pair<double, sph::MatD<dim>> kernel_moments(const sph::MatD<dim>& H, int n) {
+  const sph::MatD<dim> G = H.inverse();
+  const double det = std::abs(G.determinant());
+  Eigen::SelfAdjointEigenSolver<sph::MatD<dim>> es(H);
+  const double a = 2.0 * es.eigenvalues().maxCoeff(), dx = 2 * a / n;
+  double m0 = 0;
+  sph::MatD<dim> m1 = sph::MatD<dim>::Zero();
+  long total = 1;
+  for (int d = 0; d < dim; ++d) total *= n;
+  for (long k = 0; k < total; ++k) {
+    sph::Vec<dim> x;
+    long rest = k;
+    for (int d = 0; d < dim; ++d) {
+      x[d] = -a + (double(rest % n) + 0.5) * dx;
+      rest /= n;
+    }
+    const sph::Vec<dim> eta = G * x;
+    const double q = eta.norm(), vol = std::pow(dx, dim);
+    m0 += det * sph::CubicSpline<dim>::sigma() * sph::CubicSpline<dim>::f(q) * vol;
+    m1 += sph::TensorSmoothing<dim>::own_gradient(G, det, eta, q) * x.transpose() * vol;
+  }
+  return {m0, m1};
+}
+
+} // namespace
+
+TEST(AsphKernel, IntegratesToOneWithMinusIdentityFirstMoment2D) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 4; ++trial) {
+    const auto H = random_spd<2>(rng, 0.3);
+    const auto [m0, m1] = kernel_moments<2>(H, 800);
+    EXPECT_NEAR(m0, 1.0, 1e-4) << H;
+    // integration by parts: int grad W (x) x dV = -I
+    EXPECT_LT((m1 + sph::MatD<2>::Identity()).norm(), 1e-3) << m1;
+  }
+}
+
+TEST(AsphKernel, IntegratesToOneWithMinusIdentityFirstMoment3D) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 2; ++trial) {
+    const auto H = random_spd<3>(rng, 0.3);
+    const auto [m0, m1] = kernel_moments<3>(H, 120);
+    EXPECT_NEAR(m0, 1.0, 2e-3) << H;
+    EXPECT_LT((m1 + sph::MatD<3>::Identity()).norm(), 1e-2) << m1;
+  }
+}
+
+TEST(AsphKernel, IsotropicTensorEqualsScalarKernel) {
+  const double h = 0.37;
+  std::vector<double> hs = {h, h};
+  std::vector<sph::MatD<2>> G = {sph::MatD<2>::Identity() / h, sph::MatD<2>::Identity() / h};
+  std::vector<double> det = {1 / (h * h), 1 / (h * h)};
+  const sph::ScalarSmoothing<2> scalar{hs.data()};
+  const sph::TensorSmoothing<2> tensor{G.data(), det.data()};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.8, 0.8);
+  for (int k = 0; k < 200; ++k) {
+    const sph::Vec<2> x(u(rng), u(rng));
+    sph::Vec<2> g1 = sph::Vec<2>::Zero(), g2 = sph::Vec<2>::Zero();
+    double h1 = 0, h2 = 0;
+    const bool in1 = scalar.pair(0, 1, x, x.squaredNorm(), g1, h1);
+    const bool in2 = tensor.pair(0, 1, x, x.squaredNorm(), g2, h2);
+    ASSERT_EQ(in1, in2);
+    if (!in1) continue;
+    EXPECT_LT((g1 - g2).norm(), 1e-13 * (1 + g1.norm()));
+    EXPECT_NEAR(h1, h2, 1e-14);
+    EXPECT_NEAR(tensor.value(0, 1, x), sph::CubicSpline<2>::value(x.norm(), h), 1e-13);
+  }
+}
+
+TEST(AsphKernel, PairGradientIsAntisymmetric) {
+  std::mt19937 rng(5);
+  std::vector<sph::MatD<2>> H = {random_spd<2>(rng, 0.3), random_spd<2>(rng, 0.3)};
+  std::vector<sph::MatD<2>> G = {H[0].inverse(), H[1].inverse()};
+  std::vector<double> det = {G[0].determinant(), G[1].determinant()};
+  const sph::TensorSmoothing<2> tensor{G.data(), det.data()};
+  const sph::Vec<2> x(0.21, -0.13);
+  sph::Vec<2> gij, gji;
+  double h;
+  ASSERT_TRUE(tensor.pair(0, 1, x, x.squaredNorm(), gij, h));
+  ASSERT_TRUE(tensor.pair(1, 0, -x, x.squaredNorm(), gji, h));
+  EXPECT_LT((gij + gji).norm(), 1e-15 * gij.norm());
+}
+
+TEST(AsphEvolution, RigidRotationTurnsAxesAndKeepsEigenvalues) {
+  sph::MatD<2> H0;
+  H0 << 0.5, 0.0, 0.0, 0.2; // axes along x and y
+  const double omega = 3.0;
+  sph::MatD<2> L;
+  L << 0, -omega, omega, 0;
+  const double t_end = 0.4;
+  const int steps = 4000;
+  const double dt = t_end / steps;
+  sph::MatD<2> H = H0;
+  for (int k = 0; k < steps; ++k) { // RK4
+    const auto k1 = sph::smoothing_tensor_rate<2>(H, L);
+    const auto k2 = sph::smoothing_tensor_rate<2>(H + 0.5 * dt * k1, L);
+    const auto k3 = sph::smoothing_tensor_rate<2>(H + 0.5 * dt * k2, L);
+    const auto k4 = sph::smoothing_tensor_rate<2>(H + dt * k3, L);
+    H += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  const Eigen::Rotation2Dd q(omega * t_end);
+  const sph::MatD<2> expected = q.toRotationMatrix() * H0 * q.toRotationMatrix().transpose();
+  EXPECT_LT((H - expected).norm(), 1e-10);
+  Eigen::SelfAdjointEigenSolver<sph::MatD<2>> es(H);
+  EXPECT_NEAR(es.eigenvalues()[0], 0.2, 1e-10);
+  EXPECT_NEAR(es.eigenvalues()[1], 0.5, 1e-10);
+}
+
+TEST(AsphEvolution, LatticeUnderUniformCompressionFollowsTheCompressionRatio) {
+  // A 30 x 30 lattice with no forces at all (zero pressure, no strength, no viscosity) moving
+  // ballistically with v = (-a x, 0): x(t) = x0 (1 - a t), a uniform compression along x.
+  problems::Scene sc;
+  sc.dim = 2;
+  sc.smoothing_factor = 1.2;
+  sc.sph.alpha = sc.sph.beta = 0;
+  sc.sph.asph = true;
+  sc.sph.g_smoothing_interval = 0;
+  materials::Material m;
+  m.density = 1000;
+  m.eos = std::make_shared<materials::LinearEos>(1000, 0.0);
+  m.strength = std::make_shared<materials::NoStrength>();
+  sc.materials = {m};
+  const double dx = 1e-3, a = 1000.0; // 1/s
+  problems::BodySpec b;
+  b.lower_corner = {-15 * dx, -15 * dx};
+  b.size = {30 * dx, 30 * dx};
+  b.counts = {30, 30};
+  b.velocity = {0, 0};
+  sc.bodies = {b};
+  auto particles = problems::build_particles<2>(sc);
+  for (std::size_t i = 0; i < particles.size(); ++i) particles.v[i] = {-a * particles.x[i][0], 0.0};
+  sph::ParticleSystem<2> sys(sc.materials, sc.sph, {}, particles);
+  sys.initialise();
+  const double t_end = 3e-4, dt = 1e-6; // compression ratio 1 - a t = 0.7
+  for (double t = 0; t < t_end - 1e-12; t += dt) sys.advance(dt);
+  const auto& p = sys.particles();
+  int checked = 0;
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    // interior particles: at least 3 spacings from every edge of the compressed lattice
+    if (std::abs(p.x[i][0]) > 0.7 * 12 * dx || std::abs(p.x[i][1]) > 12 * dx) continue;
+    ++checked;
+    const auto& H = p.H[i];
+    EXPECT_NEAR(H(0, 0), 0.7 * 1.2 * dx, 0.01 * 1.2 * dx) << "particle " << i;
+    EXPECT_NEAR(H(1, 1), 1.2 * dx, 0.01 * 1.2 * dx) << "particle " << i;
+    EXPECT_LT(std::abs(H(0, 1)), 1e-3 * 1.2 * dx) << "axes stay aligned, particle " << i;
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(AsphConservation, MomentumToRoundOffInACollision) {
+  problems::Scene sc;
+  sc.dim = 2;
+  sc.smoothing_factor = 1.2;
+  sc.sph.asph = true;
+  materials::Material iron;
+  iron.density = 7850;
+  iron.eos = std::make_shared<materials::MieGruneisen>(7850, 3630, 1.8, 1.81);
+  iron.strength = std::make_shared<materials::ElasticPerfectlyPlastic>(80e9, 0.6e9);
+  sc.materials = {iron};
+  const double dx = 0.5e-3;
+  problems::BodySpec a;
+  a.lower_corner = {0.0, 0.0};
+  a.size = {12 * dx, 10 * dx};
+  a.counts = {12, 10};
+  a.velocity = {300.0, 20.0};
+  problems::BodySpec b = a;
+  b.lower_corner = {13 * dx, -3 * dx};
+  b.size = {8 * dx, 14 * dx};
+  b.counts = {8, 14};
+  b.velocity = {-250.0, 0.0};
+  sc.bodies = {a, b};
+  sph::ParticleSystem<2> sys(sc.materials, sc.sph, {}, problems::build_particles<2>(sc));
+  sys.initialise();
+  const auto t0 = sys.totals();
+  double t = 0;
+  while (t < 4e-6) {
+    const double dt = sys.stable_time_step().dt;
+    sys.advance(dt);
+    t += dt;
+  }
+  sys.check_finite();
+  const auto t1 = sys.totals();
+  EXPECT_LT((t1.momentum - t0.momentum).norm() / t0.momentum_scale, 1e-12);
+  EXPECT_LT(std::abs(t1.total() - t0.total()) / t0.total(), 1e-3);
+  // and the kernels did become anisotropic
+  double ratio = 1;
+  for (std::size_t i = 0; i < sys.n_real(); ++i) {
+    Eigen::SelfAdjointEigenSolver<sph::MatD<2>> es(sys.particles().H[i]);
+    ratio = std::max(ratio, es.eigenvalues()[1] / es.eigenvalues()[0]);
+  }
+  EXPECT_GT(ratio, 1.2);
+}
