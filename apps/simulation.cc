@@ -12,7 +12,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -106,7 +105,6 @@ void Simulation<dim>::run() {
     io::write_summary(summary_path, summary_);
     throw RunError(msg.str());
   }
-  if (std::getenv("IMPACT_DEBUG")) std::fprintf(stderr, "DEBUG builds %zu candidates %zu pairs %zu\n", system_->list_builds(), system_->candidate_count(), system_->pair_interactions());
   progress.update(step, t, vote.dt, vote.reason, system_->n_real(), true);
   progress.finish();
   frame();

@@ -1,16 +1,21 @@
 /**
  * @file bench/bench_taylor.cc
  * @brief Speed of the Taylor plate (Liu, Liu & Lam 2006, Sect. 6.1) to 100 us with 1 and 2 threads,
- *        beside the paper's Table 2 (712.5 s for SPH). Prints figures; decides nothing.
+ *        SPH and ASPH, beside the paper's Table 2 (712.5 s SPH, 2765.9 s ASPH), and where ASPH's
+ *        extra cost goes. Prints figures; decides nothing.
  *
- * usage: bench_taylor SCENE.prm [SCENE.prm ...]   (default: problems/taylor_plate/sph.prm)
+ * usage: bench_taylor [REPEATS [SPH.prm ASPH.prm]]   (default: 3, problems/taylor_plate/{sph,asph}.prm)
+ * Each figure is the fastest of REPEATS runs.
  */
 #include "apps/simulation.h"
 #include "io/parameters.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <thread>
 
@@ -23,35 +28,74 @@ std::string machine() {
   return "unknown";
 }
 
+struct Measured {
+  io::RunSummary summary;
+  sph::StageTimes stages;
+};
+
+/// The fastest of `repeats` runs: this machine is a VM whose neighbours add +-40 % noise.
+Measured run(const std::string& file, int threads, int repeats) {
+  Measured best;
+  for (int k = 0; k < repeats; ++k) {
+    auto scene = io::read_scene(file);
+    scene.threads = threads;
+    scene.quiet = true;
+    scene.write_frames = false;
+    scene.output_dir = (std::filesystem::temp_directory_path() / ("impact_bench_" + scene.variant)).string();
+    app::Simulation<2> sim(scene);
+    sim.run();
+    if (k == 0 || sim.summary().wall_s < best.summary.wall_s)
+      best = {sim.summary(), sim.system().stage_times()};
+  }
+  return best;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> scenes;
-  for (int k = 1; k < argc; ++k) scenes.push_back(argv[k]);
-  if (scenes.empty()) scenes.push_back(std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_plate/sph.prm");
+  const std::string dir = std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_plate/";
+  const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
+  const std::string sph_file = argc > 3 ? argv[2] : dir + "sph.prm";
+  const std::string asph_file = argc > 3 ? argv[3] : dir + "asph.prm";
 
-  std::printf("machine: %s, %u hardware threads\n\n", machine().c_str(),
-              std::thread::hardware_concurrency());
-  std::printf("| scene | threads | particles | steps | wall (s) | particle-steps/s | pair interactions/s "
+  std::printf("machine: %s, %u hardware threads; each figure the fastest of %d runs\n\n",
+              machine().c_str(), std::thread::hardware_concurrency(), repeats);
+  std::printf("| method | threads | particles | steps | wall (s) | particle-steps/s | pair interactions/s "
               "| paper Table 2 (s) | speed-up |\n|---|---|---|---|---|---|---|---|---|\n");
-  for (const auto& file : scenes) {
+  std::map<std::pair<std::string, int>, Measured> m;
+  for (const auto& [method, file, paper] :
+       {std::tuple{std::string("SPH"), sph_file, 712.5}, std::tuple{std::string("ASPH"), asph_file, 2765.9}})
     for (int threads : {1, 2}) {
-      auto scene = io::read_scene(file);
-      scene.threads = threads;
-      scene.quiet = true;
-      scene.write_frames = false;
-      scene.output_dir = (std::filesystem::temp_directory_path() / ("impact_bench_" + scene.variant)).string();
-      const auto s = app::run_scene(scene);
-      // Table 2 of the paper: 712.5 s (SPH) and 2765.9 s (ASPH) to 100 us, 1340 particles
-      const double paper = scene.variant.rfind("asph", 0) == 0 ? 2765.9 : 712.5;
-      const bool comparable = s.particles == 1340 && std::abs(s.end_time - 1e-4) < 1e-12;
-      std::printf("| %s | %d | %zu | %ld | %.3f | %.3g | %.3g | %s | %s |\n",
-                  (scene.name + "/" + scene.variant).c_str(), threads, s.particles, s.steps, s.wall_s,
-                  double(s.particles) * double(s.steps) / s.wall_s, s.pair_interactions_per_s,
-                  comparable ? std::to_string(paper).substr(0, 6).c_str() : "-",
-                  comparable ? (std::to_string(int(paper / s.wall_s)) + "x").c_str() : "-");
+      const auto r = run(file, threads, repeats);
+      m[{method, threads}] = r;
+      const auto& s = r.summary;
+      std::printf("| %s | %d | %zu | %ld | %.3f | %.3g | %.3g | %.1f | %.0fx |\n", method.c_str(), threads,
+                  s.particles, s.steps, s.wall_s, double(s.particles) * double(s.steps) / s.wall_s,
+                  s.pair_interactions_per_s, paper, paper / s.wall_s);
       std::fflush(stdout);
     }
-  }
+
+  std::printf("\nASPH / SPH wall time: %.2f with 1 thread, %.2f with 2 (paper: 3.9)\n",
+              m[{"ASPH", 1}].summary.wall_s / m[{"SPH", 1}].summary.wall_s,
+              m[{"ASPH", 2}].summary.wall_s / m[{"SPH", 2}].summary.wall_s);
+
+  // Where ASPH's extra time goes (1 thread): the extra steps at SPH's cost per step, then the extra
+  // cost per step, stage by stage, over ASPH's steps.
+  const auto& a = m[{"ASPH", 1}];
+  const auto& b = m[{"SPH", 1}];
+  const double na = double(a.summary.steps), nb = double(b.summary.steps);
+  const double extra = a.stages.total() - b.stages.total();
+  const double from_steps = (na - nb) * b.stages.total() / nb;
+  auto stage_extra = [&](double sa, double sb) { return na * (sa / na - sb / nb); };
+  std::printf("\nASPH's extra solver time with 1 thread: %.3f s (%.3f s ASPH, %.3f s SPH)\n\n", extra,
+              a.stages.total(), b.stages.total());
+  std::printf("| where | extra (s) | share |\n|---|---|---|\n");
+  auto row = [&](const char* what, double s) { std::printf("| %s | %.3f | %.0f %% |\n", what, s, 100 * s / extra); };
+  row("more steps (time step from the compressed axis of H)", from_steps);
+  row("pair loop per step (tensor kernel, wider ellipse search)", stage_extra(a.stages.pairs, b.stages.pairs));
+  row("neighbour lists per step", stage_extra(a.stages.neighbours, b.stages.neighbours));
+  row("G-field smoothing (every 2 steps)", stage_extra(a.stages.g_smoothing, b.stages.g_smoothing));
+  row("integration per step (H update, eigenvalue limits)", stage_extra(a.stages.integrate, b.stages.integrate));
+  row("EOS per step", stage_extra(a.stages.eos, b.stages.eos));
   return 0;
 }

@@ -8,13 +8,28 @@
 #include "sph/kernel.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 namespace sph {
 
 namespace {
+
+/// Adds the wall time of its scope to a counter.
+class ScopedTimer {
+public:
+  explicit ScopedTimer(double& sink) : sink_(sink), start_(std::chrono::steady_clock::now()) {}
+  ~ScopedTimer() {
+    sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+private:
+  double& sink_;
+  std::chrono::steady_clock::time_point start_;
+};
 
 /// Upper-left dim x dim block of the total stress sigma = -p I + s, divided by rho^2.
 template <int dim>
@@ -88,24 +103,11 @@ void ParticleSystem<dim>::update_inverse_tensors() {
 
 template <int dim>
 void ParticleSystem<dim>::smooth_tensor_field() {
-  const long n = long(p_.n_real);
-  TensorSmoothing<dim> sm{G_.data(), det_g_.data()};
-  std::vector<MatD<dim>> smoothed(p_.n_real);
+  // the Shepard averages of G were summed in this step's pair loop (smooth_due_)
+  ScopedTimer timer(times_.g_smoothing);
 #pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) {
-    const double w_self = vol_[i] * sm.value(int(i), int(i), Vec<dim>::Zero());
-    MatD<dim> sum = w_self * G_[i];
-    double norm = w_self;
-    for (const int j : search_.neighbours(i)) {
-      const double w = vol_[j] * sm.value(int(i), j, p_.x[i] - p_.x[j]);
-      sum += w * G_[j];
-      norm += w;
-    }
-    smoothed[i] = sum / norm;
-  }
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) {
-    p_.H[i] = smoothed[i].inverse();
+  for (long i = 0; i < long(p_.n_real); ++i) {
+    p_.H[i] = g_smoothed_[i].inverse();
     limit_tensor(std::size_t(i));
   }
 }
@@ -117,6 +119,7 @@ void ParticleSystem<dim>::initialise() {
 
 template <int dim>
 void ParticleSystem<dim>::evaluate_eos() {
+  ScopedTimer timer(times_.eos);
   const long n = long(p_.n_real);
   sig_.resize(p_.size());
   vol_.resize(p_.size());
@@ -194,6 +197,7 @@ void ParticleSystem<dim>::compute_rates() {
 
   // Verlet lists: the candidate lists (and the ghost set) are built with a skin and kept until a
   // particle could have crossed it; the exact support test is in the pair loop below.
+  auto neighbours_start = std::chrono::steady_clock::now();
   const bool rebuild = !lists_valid();
   if (rebuild) {
     list_radius_.resize(p_.n_real);
@@ -221,6 +225,9 @@ void ParticleSystem<dim>::compute_rates() {
     vol_[i] = p_.m[i] / p_.rho[i];
   }
 
+  times_.neighbours +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - neighbours_start).count();
+  ScopedTimer timer(times_.pairs);
   if (opt_.asph) {
     update_inverse_tensors();
     pair_loop(TensorSmoothing<dim>{G_.data(), det_g_.data()});
@@ -242,12 +249,30 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
     double drho = 0, de = 0, max_mu = 0;
     Vec<dim> dv = Vec<dim>::Zero();
     MatD<dim> L = MatD<dim>::Zero();
+    // ASPH, on the steps that smooth the G field: its Shepard average, sum_j V_j G_j W_ij / sum_j V_j W_ij
+    constexpr bool tensor = std::is_same_v<Smoothing, TensorSmoothing<dim>>;
+    [[maybe_unused]] MatD<dim> g_sum = MatD<dim>::Zero();
+    [[maybe_unused]] double w_sum = 0;
+    if constexpr (tensor)
+      if (smooth_due_) {
+        w_sum = vol_[i] * smoothing.value(int(i), int(i), Vec<dim>::Zero());
+        g_sum = w_sum * G_[i];
+      }
     for (const int j : search_.neighbours(i)) {
       const Vec<dim> xij = xi - p_.x[j];
       const double r2 = xij.squaredNorm();
       Vec<dim> gradW;
       double hij;
-      if (!smoothing.pair(int(i), j, xij, r2, gradW, hij)) continue;
+      if constexpr (tensor) {
+        double w = 0;
+        if (!smoothing.pair(int(i), j, xij, r2, gradW, hij, smooth_due_ ? &w : nullptr)) continue;
+        if (smooth_due_) {
+          g_sum += (vol_[j] * w) * G_[j];
+          w_sum += vol_[j] * w;
+        }
+      } else if (!smoothing.pair(int(i), j, xij, r2, gradW, hij)) {
+        continue;
+      }
       ++pairs;
       const Vec<dim> vij = vi - p_.v[j];
       const double mj = p_.m[j];
@@ -280,6 +305,8 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
     const auto& mat = materials_[p_.material[i]];
     r_.ds[i] = mat.has_strength() ? materials::jaumann_rate(p_.s[i], L3, mat.strength->shear_modulus())
                                   : Mat3::Zero();
+    if constexpr (tensor)
+      if (smooth_due_) g_smoothed_[i] = g_sum / w_sum;
     if (opt_.asph) {
       r_.dH[i] = smoothing_tensor_rate<dim>(p_.H[i], L);
       r_.dh[i] = 0.0; // h keeps the initial smoothing length, the reference of H's limits
@@ -314,6 +341,7 @@ void ParticleSystem<dim>::advance(double dt) {
   if (opt_.asph) H_half_.resize(n);
   const double hdt = 0.5 * dt;
   const bool asph = opt_.asph;
+  auto integrate_start = std::chrono::steady_clock::now();
 
   // Per particle, in one pass (one thread fork per stage keeps small runs fast):
   // first kick to the half step, radial return, drift, and the predicted end-of-step state
@@ -345,7 +373,12 @@ void ParticleSystem<dim>::advance(double dt) {
     p_.s[i] += hdt * r_.ds[i];
     return_to_yield(i, false);
   }
+  times_.integrate +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - integrate_start).count();
+  smooth_due_ = asph && opt_.g_smoothing_interval > 0 && (steps_ + 1) % opt_.g_smoothing_interval == 0;
+  if (smooth_due_) g_smoothed_.resize(n);
   compute_rates();
+  integrate_start = std::chrono::steady_clock::now();
 
   // second kick with the new rates, radial return, and p, c of the end-of-step state
   p_.resize(n);
@@ -363,9 +396,11 @@ void ParticleSystem<dim>::advance(double dt) {
       limit_tensor(i);
     }
   }
+  times_.integrate +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - integrate_start).count();
   ++steps_;
-  if (asph && opt_.g_smoothing_interval > 0 && steps_ % opt_.g_smoothing_interval == 0)
-    smooth_tensor_field();
+  if (smooth_due_) smooth_tensor_field();
+  smooth_due_ = false;
   evaluate_eos();
 }
 

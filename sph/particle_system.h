@@ -66,6 +66,16 @@ struct Totals {
   double total() const { return kinetic + internal; }
 };
 
+/// Wall time spent in each stage of the particle solver [s], for the benchmarks.
+struct StageTimes {
+  double integrate = 0;  ///< kicks, drift, radial return (and ASPH: H update and limits)
+  double eos = 0;        ///< pressure and sound speed
+  double neighbours = 0; ///< ghosts and neighbour lists
+  double pairs = 0;      ///< the pair loop (rates)
+  double g_smoothing = 0; ///< ASPH: smoothing of the G field
+  double total() const { return integrate + eos + neighbours + pairs + g_smoothing; }
+};
+
 /// A non-finite or non-physical state, with the particle that has it.
 class StateError : public std::runtime_error {
 public:
@@ -109,7 +119,7 @@ public:
   std::size_t pair_interactions() const { return pair_interactions_; }
   /// How often the neighbour lists were rebuilt.
   std::size_t list_builds() const { return list_builds_; }
-  std::size_t candidate_count() const { return search_.pair_count(); }
+  const StageTimes& stage_times() const { return times_; }
 
 private:
   void evaluate_eos();
@@ -125,7 +135,8 @@ private:
   void update_inverse_tensors();
   /// ASPH: H of real particle i within its limits; records its smallest and largest eigenvalue.
   void limit_tensor(std::size_t i);
-  /// ASPH: replace G by its kernel-weighted (Shepard) average over the neighbours.
+  /// ASPH: replace G by its kernel-weighted (Shepard) average over the neighbours, as summed in
+  /// the pair loop of this step (the G the kernels used, at the step's final positions).
   void smooth_tensor_field();
   /// Particle i's kernel reaches support x this (ASPH: the largest axis of H).
   double reach_length(std::size_t i) const;
@@ -147,6 +158,9 @@ private:
   std::vector<MatD<dim>> sig_; ///< (-p I + s) / rho^2 of every particle, for the pair loop
   std::vector<double> vol_;    ///< m / rho of every particle
   long steps_ = 0;
+  bool smooth_due_ = false;           ///< ASPH: this step smooths the G field
+  std::vector<MatD<dim>> g_smoothed_; ///< ASPH: the smoothed G, summed in the pair loop
+  StageTimes times_;
   std::vector<MatD<dim>> G_;      ///< ASPH: H^-1, real and ghost
   std::vector<double> det_g_;     ///< ASPH: |det G|
   std::vector<double> h_lo_, h_hi_; ///< ASPH: smallest and largest eigenvalue of H (real)

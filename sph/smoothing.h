@@ -50,12 +50,15 @@ struct TensorSmoothing {
     return (det * K::sigma() * K::df(q) / q) * (g * eta);
   }
 
-  bool pair(int i, int j, const Vec<dim>& xij, double r2, Vec<dim>& grad, double& hij) const {
+  /// As ScalarSmoothing::pair; if `w` is given it also receives the symmetrised kernel value.
+  bool pair(int i, int j, const Vec<dim>& xij, double r2, Vec<dim>& grad, double& hij,
+            double* w = nullptr) const {
     using K = CubicSpline<dim>;
     const Vec<dim> eta_i = G[i] * xij, eta_j = G[j] * xij;
     const double qi = eta_i.norm(), qj = eta_j.norm();
     if (qi >= K::support && qj >= K::support) return false;
     grad = 0.5 * (own_gradient(G[i], det_g[i], eta_i, qi) + own_gradient(G[j], det_g[j], eta_j, qj));
+    if (w) *w = 0.5 * K::sigma() * (det_g[i] * K::f(qi) + det_g[j] * K::f(qj));
     // smoothing length along the pair: r / |G r| for each, averaged
     const double r = std::sqrt(r2);
     hij = (qi > 0 && qj > 0) ? 0.5 * (r / qi + r / qj) : 1.0 / G[i].norm();
@@ -95,14 +98,27 @@ struct SmoothingLimits {
 template <int dim>
 std::pair<double, double> limit_smoothing_tensor(MatD<dim>& H, double h0, const SmoothingLimits& lim) {
   H = 0.5 * (H + H.transpose());
+  Vec<dim> lambda;
   Eigen::SelfAdjointEigenSolver<MatD<dim>> es;
-  es.computeDirect(H, Eigen::EigenvaluesOnly); // closed form in 2D and 3D; vectors only if needed
-  Vec<dim> lambda = es.eigenvalues();
+  if constexpr (dim == 1) {
+    lambda[0] = H(0, 0);
+  } else if constexpr (dim == 2) { // closed form: (a + d)/2 -+ sqrt(((a - d)/2)^2 + b^2)
+    const double m = 0.5 * (H(0, 0) + H(1, 1)), q = 0.5 * (H(0, 0) - H(1, 1));
+    const double r = std::sqrt(q * q + H(0, 1) * H(0, 1));
+    lambda = Vec<dim>(m - r, m + r);
+  } else {
+    es.computeDirect(H, Eigen::EigenvaluesOnly);
+    lambda = es.eigenvalues();
+  }
   const double lo = lim.min_factor * h0, hi = lim.max_factor * h0;
   const double floor = std::min(lambda.maxCoeff(), hi) / lim.max_anisotropy;
   if (lambda.minCoeff() >= std::max(lo, floor) && lambda.maxCoeff() <= hi)
     return {lambda.minCoeff(), lambda.maxCoeff()};
-  es.computeDirect(H, Eigen::ComputeEigenvectors);
+  if constexpr (dim == 1) {
+    H(0, 0) = std::clamp(H(0, 0), lo, hi);
+    return {H(0, 0), H(0, 0)};
+  }
+  es.computeDirect(H, Eigen::ComputeEigenvectors); // only when a limit bites
   lambda = es.eigenvalues();
   for (int d = 0; d < dim; ++d) lambda[d] = std::clamp(lambda[d], std::max(lo, floor), hi);
   H = es.eigenvectors() * lambda.asDiagonal() * es.eigenvectors().transpose();
