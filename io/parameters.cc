@@ -122,6 +122,10 @@ void declare_all(ParameterHandler& ph, const Counts& n) {
   ph.declare_entry("Variable smoothing length", "true", Patterns::Bool(), "SPH: evolve h by Eq. (11)");
   ph.declare_entry("G smoothing interval", "2", Patterns::Integer(0),
                    "ASPH: smooth the G = H^-1 field every this many steps (0: never)");
+  ph.declare_entry("H update", "evolve", Patterns::Selection("evolve|ideal"),
+                   "ASPH: evolve H with the flow only, or also blend it towards the neighbours' ideal H");
+  ph.declare_entry("Ideal H blend", "0.2", Patterns::Double(0, 1),
+                   "ASPH, H update = ideal: weight of the ideal H in each step's blend");
   ph.declare_entry("Minimum smoothing length factor", "0.1", Patterns::Double(1e-3, 1),
                    "ASPH: smallest eigenvalue of H, in units of the initial h");
   ph.declare_entry("Maximum smoothing length factor", "10", Patterns::Double(1, 1e3),
@@ -379,6 +383,9 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   sc.sph.beta = ph.get_double("Viscosity beta");
   sc.sph.variable_h = ph.get_bool("Variable smoothing length");
   sc.sph.g_smoothing_interval = int(ph.get_integer("G smoothing interval"));
+  sc.sph.ideal_h = ph.get("H update") == "ideal";
+  sc.sph.ideal_h_blend = ph.get_double("Ideal H blend");
+  sc.sph.h_over_dx = sc.smoothing_factor;
   sc.sph.limits.min_factor = ph.get_double("Minimum smoothing length factor");
   sc.sph.limits.max_factor = ph.get_double("Maximum smoothing length factor");
   sc.sph.limits.max_anisotropy = ph.get_double("Maximum anisotropy");

@@ -50,6 +50,35 @@ Mat3 embed(const MatD<dim>& l) {
 } // namespace
 
 template <int dim>
+void ParticleSystem<dim>::ideal_h_update() {
+  ScopedTimer timer(times_.g_smoothing);
+  using K = CubicSpline<dim>;
+  const long n = long(p_.n_real);
+  std::vector<MatD<dim>> next(p_.n_real);
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    MatD<dim> psi = MatD<dim>::Zero();
+    for (const int j : search_.neighbours(i)) {
+      const Vec<dim> eta = G_[i] * (p_.x[i] - p_.x[j]);
+      const double q2 = eta.squaredNorm();
+      if (q2 <= 0 || q2 >= K::support * K::support) continue;
+      psi += (K::f(std::sqrt(q2)) / q2) * eta * eta.transpose();
+    }
+    if (psi.trace() <= 0) { // no neighbours: keep H
+      next[i] = p_.H[i];
+      continue;
+    }
+    const MatD<dim> ideal = ideal_smoothing_tensor<dim>(G_[i], psi, p_.m[i] / p_.rho[i], opt_.h_over_dx);
+    next[i] = (1 - opt_.ideal_h_blend) * p_.H[i] + opt_.ideal_h_blend * ideal;
+  }
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    p_.H[i] = next[i];
+    limit_tensor(std::size_t(i));
+  }
+}
+
+template <int dim>
 ParticleSystem<dim>::ParticleSystem(std::vector<materials::Material> materials,
                                     SphOptions options, std::vector<Wall<dim>> walls,
                                     Particles<dim> initial)
@@ -401,6 +430,7 @@ void ParticleSystem<dim>::advance(double dt) {
   ++steps_;
   if (smooth_due_) smooth_tensor_field();
   smooth_due_ = false;
+  if (asph && opt_.ideal_h) ideal_h_update();
   evaluate_eos();
 }
 

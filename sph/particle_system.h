@@ -39,6 +39,9 @@ struct SphOptions {
   double neighbour_skin = 0.1; ///< Verlet skin of the neighbour lists, fraction of the support
   bool asph = false;          ///< tensor smoothing H (ASPH) instead of scalar h
   int g_smoothing_interval = 2; ///< ASPH: smooth the G field every this many steps (0: never)
+  bool ideal_h = false;       ///< ASPH: blend H towards the neighbours' "ideal H" every step
+  double ideal_h_blend = 0.2; ///< ASPH: weight of the ideal H in that blend
+  double h_over_dx = 1.2;     ///< ASPH ideal H: smoothing length over particle spacing
   SmoothingLimits limits;     ///< ASPH: eigenvalue and anisotropy limits of H
 };
 
@@ -138,6 +141,8 @@ private:
   /// ASPH: replace G by its kernel-weighted (Shepard) average over the neighbours, as summed in
   /// the pair loop of this step (the G the kernels used, at the step's final positions).
   void smooth_tensor_field();
+  /// ASPH: H <- (1 - blend) H + blend H_ideal (see ideal_smoothing_tensor), then the limits.
+  void ideal_h_update();
   /// Particle i's kernel reaches support x this (ASPH: the largest axis of H).
   double reach_length(std::size_t i) const;
   /// Radial return of particle i's s; with `record`, the plastic strain and heating are kept.

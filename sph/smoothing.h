@@ -87,6 +87,30 @@ MatD<dim> smoothing_tensor_rate(const MatD<dim>& H, const MatD<dim>& L) {
   return 0.5 * (D * H + H * D) + W * H - H * W;
 }
 
+/**
+ * The "ideal H" of a particle from its neighbours, in the spirit of Owen (2010): the second moment
+ * of the neighbour directions in the particle's own normalised frame eta = G x,
+ *   psi = sum_j f(|eta_j|) eta_j (x) eta_j / |eta_j|^2,
+ * says along which axes the neighbours crowd (psi is isotropic when H matches the local spacing).
+ * G is stretched by psi's unit-determinant square root, G' = sym(S G), S = (psi / det(psi)^(1/d))^(1/2),
+ * and the result scaled to the particle's volume, det H = (h / dx)^d m / rho. Returns H_ideal.
+ */
+template <int dim>
+MatD<dim> ideal_smoothing_tensor(const MatD<dim>& G, const MatD<dim>& psi, double volume,
+                                 double h_over_dx) {
+  Eigen::SelfAdjointEigenSolver<MatD<dim>> es(0.5 * (psi + psi.transpose()));
+  Vec<dim> lam = es.eigenvalues().cwiseMax(1e-12 * es.eigenvalues().maxCoeff());
+  const double geo = std::pow(lam.prod(), 1.0 / dim);
+  const MatD<dim> S = es.eigenvectors() * (lam / geo).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
+  MatD<dim> g_new = S * G;
+  g_new = 0.5 * (g_new + g_new.transpose());
+  MatD<dim> h_new = g_new.inverse();
+  // scale: det H = (h/dx)^d V
+  const double det = std::abs(h_new.determinant());
+  h_new *= std::pow(std::pow(h_over_dx, dim) * volume / det, 1.0 / dim);
+  return h_new;
+}
+
 /// Limits of H's eigenvalues, as multiples of the particle's initial h, and of its anisotropy.
 struct SmoothingLimits {
   double min_factor = 0.1;    ///< smallest eigenvalue >= min_factor h0

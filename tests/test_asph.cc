@@ -222,3 +222,43 @@ TEST(AsphConservation, MomentumToRoundOffInACollision) {
   }
   EXPECT_GT(ratio, 1.2);
 }
+
+TEST(AsphIdealH, FindsTheSpacingOfAnAnisotropicLattice) {
+  // A lattice with spacing 0.7 dx along x and dx along y, at rest, starting from an isotropic H:
+  // the ideal-H update alone (no flow, no G smoothing) must find H ~ 1.2 diag(0.7 dx, dx).
+  problems::Scene sc;
+  sc.dim = 2;
+  sc.smoothing_factor = 1.2;
+  sc.sph.asph = true;
+  sc.sph.ideal_h = true;
+  sc.sph.ideal_h_blend = 0.5;
+  sc.sph.g_smoothing_interval = 0;
+  materials::Material m;
+  m.density = 1000;
+  m.eos = std::make_shared<materials::LinearEos>(1000, 0.0);
+  m.strength = std::make_shared<materials::NoStrength>();
+  sc.materials = {m};
+  const double dx = 1e-3;
+  problems::BodySpec b;
+  b.lower_corner = {-14 * dx, -10 * dx};
+  b.size = {0.7 * 40 * dx, 20 * dx};
+  b.counts = {40, 20};
+  b.velocity = {0, 0};
+  sc.bodies = {b};
+  auto particles = problems::build_particles<2>(sc);
+  for (auto& h : particles.h) h = 1.2 * std::sqrt(0.7) * dx; // isotropic, of the right area
+  sph::ParticleSystem<2> sys(sc.materials, sc.sph, {}, particles);
+  sys.initialise();
+  for (int k = 0; k < 40; ++k) sys.advance(1e-9);
+  const auto& p = sys.particles();
+  int checked = 0;
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    if (std::abs(p.x[i][0]) > 0.7 * 14 * dx || std::abs(p.x[i][1]) > 6 * dx) continue;
+    ++checked;
+    const double ratio = p.H[i](0, 0) / p.H[i](1, 1);
+    EXPECT_NEAR(ratio, 0.7, 0.07) << "particle " << i << "\n" << p.H[i];
+    EXPECT_LT(std::abs(p.H[i](0, 1)), 0.02 * p.H[i](1, 1));
+    EXPECT_NEAR(p.H[i].determinant(), 1.44 * 0.7 * dx * dx, 0.02 * 1.44 * 0.7 * dx * dx);
+  }
+  EXPECT_GT(checked, 100);
+}
