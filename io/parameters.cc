@@ -21,7 +21,7 @@ namespace Patterns = dealii::Patterns;
 namespace {
 
 const char* method_names = "sph|asph";
-const char* eos_names = "mie_gruneisen|ideal_gas|stiffened_gas|linear";
+const char* eos_names = "mie_gruneisen|tillotson|ideal_gas|stiffened_gas|linear";
 const char* strength_names = "none|elastic_perfectly_plastic|johnson_cook";
 
 Patterns::List doubles(unsigned min_len = 1, unsigned max_len = 3) {
@@ -48,6 +48,23 @@ void declare_material(ParameterHandler& ph) {
   ph.declare_entry("c0", "3630", Patterns::Double(0), "bulk sound speed [m/s]");
   ph.declare_entry("s", "1.8", Patterns::Double(0, 10), "slope of the us-up Hugoniot");
   ph.declare_entry("Gamma0", "1.81", Patterns::Double(0, 10), "Grueneisen coefficient");
+  ph.leave_subsection();
+  ph.enter_subsection("Tillotson");
+  ph.declare_entry("Reference density", "0", Patterns::Double(0),
+                   "rho0 [kg/m^3]; 0 takes the material's Density");
+  ph.declare_entry("a", "0.5", Patterns::Double(0, 10));
+  ph.declare_entry("b", "1.63", Patterns::Double(0, 10));
+  ph.declare_entry("A", "75.2e9", Patterns::Double(0), "[Pa]");
+  ph.declare_entry("B", "65.0e9", Patterns::Double(), "[Pa]");
+  ph.declare_entry("alpha", "5", Patterns::Double(0, 100));
+  ph.declare_entry("beta", "5", Patterns::Double(0, 100));
+  ph.declare_entry("E0", "5.0e6", Patterns::Double(1e-12), "[J/kg]");
+  ph.declare_entry("E_iv", "2.7e6", Patterns::Double(0), "incipient vaporisation energy [J/kg]");
+  ph.declare_entry("E_cv", "14.1e6", Patterns::Double(0), "complete vaporisation energy [J/kg]");
+  ph.declare_entry("Cut-off density ratio", "0", Patterns::Double(0, 1),
+                   "below this rho/rho0 the material carries no tension (0: off)");
+  ph.declare_entry("Tension limit", "0", Patterns::Double(0),
+                   "largest tension (spall) [Pa]; 0: no limit");
   ph.leave_subsection();
   ph.enter_subsection("Ideal gas");
   ph.declare_entry("gamma", "1.4", Patterns::Double(1.0 + 1e-12, 10));
@@ -225,6 +242,27 @@ public:
                                                         ph_.get_double("c0"), ph_.get_double("s"),
                                                         ph_.get_double("Gamma0"));
       ph_.leave_subsection();
+    } else if (eos == "tillotson") {
+      ph_.enter_subsection("Tillotson");
+      materials::Tillotson::Parameters q;
+      const double rho0 = ph_.get_double("Reference density");
+      q.rho0 = rho0 > 0 ? rho0 : m.density;
+      q.a = ph_.get_double("a");
+      q.b = ph_.get_double("b");
+      q.A = ph_.get_double("A");
+      q.B = ph_.get_double("B");
+      q.alpha = ph_.get_double("alpha");
+      q.beta = ph_.get_double("beta");
+      q.E0 = ph_.get_double("E0");
+      q.E_iv = ph_.get_double("E_iv");
+      q.E_cv = ph_.get_double("E_cv");
+      q.cut_ratio = ph_.get_double("Cut-off density ratio");
+      const double limit = ph_.get_double("Tension limit");
+      if (limit > 0) q.tension_limit = limit;
+      ph_.leave_subsection();
+      if (!(q.E_cv > q.E_iv))
+        throw ParameterError(file_ + ": " + sec + "/Tillotson/E_cv must exceed E_iv");
+      m.eos = std::make_shared<materials::Tillotson>(q);
     } else if (eos == "ideal_gas") {
       ph_.enter_subsection("Ideal gas");
       m.eos = std::make_shared<materials::IdealGas>(ph_.get_double("gamma"), m.density);

@@ -76,4 +76,58 @@ EosState MieGruneisen::evaluate(double rho, double e) const {
   return {p, floored_sqrt(dp_drho + p / (rho * rho) * dp_de)};
 }
 
+Tillotson::Tillotson(const Parameters& prm) : prm_(prm) {}
+
+std::array<double, 3> Tillotson::compressed(double rho, double e) const {
+  const auto& q = prm_;
+  const double eta = rho / q.rho0, mu = eta - 1.0;
+  const double omega = 1.0 + e / (q.E0 * eta * eta);
+  const double domega_drho = -2.0 * e / (q.E0 * eta * eta * eta * q.rho0);
+  const double domega_de = 1.0 / (q.E0 * eta * eta);
+  const double p = (q.a + q.b / omega) * rho * e + q.A * mu + q.B * mu * mu;
+  const double dp_drho = (q.a + q.b / omega) * e - q.b * rho * e / (omega * omega) * domega_drho +
+                         (q.A + 2.0 * q.B * mu) / q.rho0;
+  const double dp_de = (q.a + q.b / omega) * rho - q.b * rho * e / (omega * omega) * domega_de;
+  return {p, dp_drho, dp_de};
+}
+
+std::array<double, 3> Tillotson::expanded(double rho, double e) const {
+  const auto& q = prm_;
+  const double eta = rho / q.rho0, mu = eta - 1.0, chi = 1.0 / eta - 1.0;
+  const double omega = 1.0 + e / (q.E0 * eta * eta);
+  const double domega_drho = -2.0 * e / (q.E0 * eta * eta * eta * q.rho0);
+  const double domega_de = 1.0 / (q.E0 * eta * eta);
+  const double dchi_drho = -1.0 / (q.rho0 * eta * eta);
+  const double x = std::exp(-q.beta * chi), y = std::exp(-q.alpha * chi * chi);
+  const double bracket = q.b * rho * e / omega + q.A * mu * x;
+  const double dbracket_drho = q.b * e / omega - q.b * rho * e / (omega * omega) * domega_drho +
+                               q.A * x / q.rho0 - q.A * mu * x * q.beta * dchi_drho;
+  const double p = q.a * rho * e + bracket * y;
+  const double dp_drho = q.a * e + dbracket_drho * y + bracket * y * (-2.0 * q.alpha * chi * dchi_drho);
+  const double dp_de = q.a * rho + (q.b * rho / omega - q.b * rho * e / (omega * omega) * domega_de) * y;
+  return {p, dp_drho, dp_de};
+}
+
+EosState Tillotson::evaluate(double rho, double e) const {
+  check_state(rho, e, "Tillotson");
+  const auto& q = prm_;
+  std::array<double, 3> r;
+  if (rho >= q.rho0 || e <= q.E_iv) {
+    r = compressed(rho, e);
+  } else if (e >= q.E_cv) {
+    r = expanded(rho, e);
+  } else {
+    const auto c = compressed(rho, e), x = expanded(rho, e);
+    const double w = (e - q.E_iv) / (q.E_cv - q.E_iv);
+    r = {w * x[0] + (1 - w) * c[0], w * x[1] + (1 - w) * c[1],
+         w * x[2] + (1 - w) * c[2] + (x[0] - c[0]) / (q.E_cv - q.E_iv)};
+  }
+  const double c2 = r[1] + r[0] / (rho * rho) * r[2];
+  const double c_floor = q.floor_fraction * std::sqrt(q.A / q.rho0);
+  double p = r[0];
+  if (rho < q.cut_ratio * q.rho0) p = std::max(p, 0.0); // fragmented: no tension
+  p = std::max(p, -q.tension_limit);
+  return {p, std::max(std::sqrt(std::max(c2, 0.0)), c_floor)};
+}
+
 } // namespace materials

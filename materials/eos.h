@@ -8,6 +8,8 @@
  */
 #pragma once
 
+#include <array>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -88,6 +90,39 @@ public:
 
 private:
   double rho0_, c0_, s_, gamma0_;
+};
+
+/**
+ * Tillotson (1962), with eta = rho/rho0, mu = eta - 1, chi = 1/eta - 1, omega = 1 + e / (E0 eta^2):
+ *   compressed (mu >= 0), or expanded with e <= E_iv:   P_c = (a + b/omega) rho e + A mu + B mu^2
+ *   expanded with e >= E_cv:   P_e = a rho e + [b rho e / omega + A mu exp(-beta chi)] exp(-alpha chi^2)
+ *   expanded with E_iv < e < E_cv: the blend linear in e, ((e - E_iv) P_e + (E_cv - e) P_c) / (E_cv - E_iv)
+ * The sound speed c^2 = dP/drho|_e + P/rho^2 dP/de|_rho is analytic in each region and floored at
+ * c_floor = floor_fraction sqrt(A / rho0).
+ *
+ * Strongly expanded states: below rho_cut = cut_ratio rho0 the material is taken as fragmented and
+ * carries no tension (P = max(P, 0)); everywhere P >= -tension_limit (spall). Both are parameters;
+ * cut_ratio 0 and tension_limit infinite leave the textbook form.
+ */
+class Tillotson final : public EquationOfState {
+public:
+  struct Parameters {
+    double rho0, a, b, A, B, alpha, beta, E0, E_iv, E_cv;
+    double cut_ratio = 0.0;                                         ///< rho_cut / rho0
+    double tension_limit = std::numeric_limits<double>::infinity(); ///< largest tension [Pa]
+    double floor_fraction = 1e-2;                                   ///< c_floor / sqrt(A / rho0)
+  };
+  explicit Tillotson(const Parameters& prm);
+  EosState evaluate(double rho, double e) const override;
+  double reference_density() const override { return prm_.rho0; }
+  std::string name() const override { return "tillotson"; }
+
+  /// The region formulae without cut-off and limit, for tests: {P, dP/drho, dP/de}.
+  std::array<double, 3> compressed(double rho, double e) const;
+  std::array<double, 3> expanded(double rho, double e) const;
+
+private:
+  Parameters prm_;
 };
 
 /// Throws NonPhysicalState unless rho > 0 and both rho and e are finite.

@@ -144,3 +144,80 @@ TEST(JohnsonCook, ReducesToAAtReferenceState) {
   EXPECT_NEAR(jc.yield_stress({0.0, 1.0, 1000.0}), 175e6 * (1 - std::pow(t_star, 0.55)), 1e-3);
   EXPECT_DOUBLE_EQ(jc.yield_stress({0.0, 1.0, 2000.0}), 0.0); // melted
 }
+
+namespace {
+// Aluminium, Tillotson (1962) as in Spheral's material library (REFERENCES.md)
+Tillotson::Parameters aluminium() {
+  Tillotson::Parameters q;
+  q.rho0 = 2700;
+  q.a = 0.5;
+  q.b = 1.63;
+  q.A = 75.2e9;
+  q.B = 65.0e9;
+  q.alpha = 5;
+  q.beta = 5;
+  q.E0 = 5.0e6;
+  q.E_iv = 2.7e6;
+  q.E_cv = 14.1e6;
+  return q;
+}
+} // namespace
+
+TEST(Tillotson, LinearInCompressionAtSmallStrainAndZeroEnergy) {
+  const Tillotson eos(aluminium());
+  for (double mu : {1e-6, 1e-5, 1e-4}) {
+    const double p = eos.evaluate(2700 * (1 + mu), 0.0).p;
+    EXPECT_NEAR(p, 75.2e9 * mu, 65.0e9 * mu * mu * 1.01) << "mu " << mu; // A mu + B mu^2
+  }
+  EXPECT_DOUBLE_EQ(eos.evaluate(2700, 0.0).p, 0.0);
+  EXPECT_NEAR(eos.evaluate(2700, 0.0).c, std::sqrt(75.2e9 / 2700), 1e-9);
+}
+
+TEST(Tillotson, ContinuousAcrossRegionBoundaries) {
+  const Tillotson eos(aluminium());
+  const double d = 1e-7;
+  // rho = rho0 with the energy inside the blend: compressed branch meets the blended expanded one
+  for (double e : {3e6, 8e6, 13e6}) {
+    const double above = eos.evaluate(2700 * (1 + d), e).p, below = eos.evaluate(2700 * (1 - d), e).p;
+    EXPECT_NEAR(above, below, 1e-5 * std::abs(above) + 1e3) << "e " << e;
+  }
+  // e = E_iv and e = E_cv in expansion
+  for (double eta : {0.5, 0.8, 0.95})
+    for (double edge : {2.7e6, 14.1e6}) {
+      const double lo = eos.evaluate(2700 * eta, edge * (1 - d)).p;
+      const double hi = eos.evaluate(2700 * eta, edge * (1 + d)).p;
+      EXPECT_NEAR(lo, hi, 1e-5 * std::abs(lo) + 1e3) << "eta " << eta << " e " << edge;
+    }
+}
+
+TEST(Tillotson, SoundSpeedPositiveAndMatchingFiniteDifference) {
+  const Tillotson eos(aluminium());
+  int checked = 0;
+  for (double eta = 0.1; eta <= 3.0; eta += 0.1)
+    for (double e = 0; e <= 50e6; e += 2.5e6) {
+      const double rho = 2700 * eta;
+      const auto st = eos.evaluate(rho, e);
+      ASSERT_GT(st.c, 0.0) << "eta " << eta << " e " << e;
+      ASSERT_TRUE(std::isfinite(st.p));
+      // away from the floor and the region edges, c^2 is the isentropic derivative
+      const bool near_edge = std::abs(eta - 1) < 0.02 || std::abs(e - 2.7e6) < 0.1e6 ||
+                             std::abs(e - 14.1e6) < 0.1e6;
+      if (st.c > 1.01 * 0.01 * std::sqrt(75.2e9 / 2700) && !near_edge) {
+        EXPECT_NEAR(st.c * st.c, isentropic_c2(eos, rho, e), 1e-5 * st.c * st.c)
+            << "eta " << eta << " e " << e;
+        ++checked;
+      }
+    }
+  EXPECT_GT(checked, 400);
+}
+
+TEST(Tillotson, ExpandedStatesTreatment) {
+  auto q = aluminium();
+  q.cut_ratio = 0.8;
+  q.tension_limit = 1e9;
+  const Tillotson eos(q);
+  EXPECT_GE(eos.evaluate(2700 * 0.7, 0.0).p, 0.0);   // below the cut: no tension
+  EXPECT_GE(eos.evaluate(2700 * 0.85, 0.0).p, -1e9); // tension limited
+  EXPECT_LT(eos.evaluate(2700 * 0.99, 0.0).p, 0.0);  // small tension kept
+  EXPECT_THROW(eos.evaluate(0.0, 1e6), NonPhysicalState);
+}
