@@ -139,6 +139,9 @@ void declare_all(ParameterHandler& ph, const Counts& n) {
   ph.declare_entry("Variable smoothing length", "true", Patterns::Bool(), "SPH: evolve h by Eq. (11)");
   ph.declare_entry("G smoothing interval", "2", Patterns::Integer(0),
                    "ASPH: smooth the G = H^-1 field every this many steps (0: never)");
+  ph.declare_entry("Artificial stress", "0", Patterns::Double(0, 2),
+                   "Monaghan (2000) artificial stress epsilon against the tensile instability (0: off; 0.3 typical)");
+  ph.declare_entry("Artificial stress exponent", "4", Patterns::Double(1, 12), "n in (W_ij / W(dx))^n");
   ph.declare_entry("H update", "evolve", Patterns::Selection("evolve|ideal"),
                    "ASPH: evolve H with the flow only, or also blend it towards the neighbours' ideal H");
   ph.declare_entry("Ideal H blend", "0.2", Patterns::Double(0, 1),
@@ -422,6 +425,8 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   sc.sph.variable_h = ph.get_bool("Variable smoothing length");
   sc.sph.g_smoothing_interval = int(ph.get_integer("G smoothing interval"));
   sc.sph.ideal_h = ph.get("H update") == "ideal";
+  sc.sph.artificial_stress = ph.get_double("Artificial stress");
+  sc.sph.artificial_stress_n = ph.get_double("Artificial stress exponent");
   sc.sph.ideal_h_blend = ph.get_double("Ideal H blend");
   sc.sph.h_over_dx = sc.smoothing_factor;
   sc.sph.limits.min_factor = ph.get_double("Minimum smoothing length factor");

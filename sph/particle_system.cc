@@ -257,16 +257,40 @@ void ParticleSystem<dim>::compute_rates() {
   times_.neighbours +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - neighbours_start).count();
   ScopedTimer timer(times_.pairs);
+  const bool art = opt_.artificial_stress > 0;
+  if (art) {
+    art_.resize(n_all);
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < long(n_all); ++i) art_[i] = artificial_stress_of(std::size_t(i));
+  }
   if (opt_.asph) {
     update_inverse_tensors();
-    pair_loop(TensorSmoothing<dim>{G_.data(), det_g_.data()});
+    const TensorSmoothing<dim> sm{G_.data(), det_g_.data()};
+    art ? pair_loop<TensorSmoothing<dim>, true>(sm) : pair_loop<TensorSmoothing<dim>, false>(sm);
   } else {
-    pair_loop(ScalarSmoothing<dim>{p_.h.data()});
+    const ScalarSmoothing<dim> sm{p_.h.data()};
+    art ? pair_loop<ScalarSmoothing<dim>, true>(sm) : pair_loop<ScalarSmoothing<dim>, false>(sm);
   }
 }
 
 template <int dim>
-template <class Smoothing>
+MatD<dim> ParticleSystem<dim>::artificial_stress_of(std::size_t i) const {
+  // principal total stresses of the in-plane block; only tension (sigma_a > 0) is opposed
+  MatD<dim> sigma = p_.s[i].template topLeftCorner<dim, dim>();
+  sigma.diagonal().array() -= p_.p[i];
+  Eigen::SelfAdjointEigenSolver<MatD<dim>> es;
+  es.computeDirect(sigma);
+  MatD<dim> r = MatD<dim>::Zero();
+  const double scale = -opt_.artificial_stress / (p_.rho[i] * p_.rho[i]);
+  for (int a = 0; a < dim; ++a) {
+    const double s = es.eigenvalues()[a];
+    if (s > 0) r += (scale * s) * es.eigenvectors().col(a) * es.eigenvectors().col(a).transpose();
+  }
+  return r;
+}
+
+template <int dim>
+template <class Smoothing, bool artificial_stress>
 void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
   const long n = long(p_.n_real);
   const auto& sig = sig_;
@@ -292,16 +316,14 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
       const double r2 = xij.squaredNorm();
       Vec<dim> gradW;
       double hij;
-      if constexpr (tensor) {
-        double w = 0;
-        if (!smoothing.pair(int(i), j, xij, r2, gradW, hij, smooth_due_ ? &w : nullptr)) continue;
+      double w = 0;
+      const bool need_w = artificial_stress || (tensor && smooth_due_);
+      if (!smoothing.pair(int(i), j, xij, r2, gradW, hij, need_w ? &w : nullptr)) continue;
+      if constexpr (tensor)
         if (smooth_due_) {
           g_sum += (vol_[j] * w) * G_[j];
           w_sum += vol_[j] * w;
         }
-      } else if (!smoothing.pair(int(i), j, xij, r2, gradW, hij)) {
-        continue;
-      }
       ++pairs;
       const Vec<dim> vij = vi - p_.v[j];
       const double mj = p_.m[j];
@@ -323,6 +345,15 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
       const Vec<dim> sig_i_grad = sig[i] * gradW;
       dv += mj * (sig_i_grad + sig[j] * gradW - pi_ij * gradW);
       de += -mj * vij.dot(sig_i_grad) + 0.5 * mj * pi_ij * v_dot_grad;
+      if constexpr (artificial_stress) {
+        // symmetric in i, j like the viscosity: momentum exact, its work paired in the energy
+        const double f = w / smoothing.at_spacing(int(i), j, opt_.h_over_dx);
+        const double fn = opt_.artificial_stress_n == 4.0 ? (f * f) * (f * f)
+                                                          : std::pow(f, opt_.artificial_stress_n);
+        const Vec<dim> a_grad = fn * ((art_[i] + art_[j]) * gradW);
+        dv += mj * a_grad;
+        de -= 0.5 * mj * vij.dot(a_grad);
+      }
     }
     r_.drho[i] = drho;
     r_.dv[i] = dv;

@@ -41,7 +41,11 @@ struct SphOptions {
   int g_smoothing_interval = 2; ///< ASPH: smooth the G field every this many steps (0: never)
   bool ideal_h = false;       ///< ASPH: blend H towards the neighbours' "ideal H" every step
   double ideal_h_blend = 0.2; ///< ASPH: weight of the ideal H in that blend
-  double h_over_dx = 1.2;     ///< ASPH ideal H: smoothing length over particle spacing
+  double h_over_dx = 1.2;     ///< smoothing length over particle spacing (ideal H, artificial stress)
+  /// Monaghan (2000) / Gray, Monaghan & Swift (2001) artificial stress against the tensile
+  /// instability: epsilon (0: off, 0.3 typical) and the exponent n of (W_ij / W(dx))^n.
+  double artificial_stress = 0.0;
+  double artificial_stress_n = 4.0;
   SmoothingLimits limits;     ///< ASPH: eigenvalue and anisotropy limits of H
 };
 
@@ -132,8 +136,10 @@ private:
   /// True while no pair can have come within the kernel support without being in the lists.
   bool lists_valid() const;
   void compute_rates();
-  template <class Smoothing>
+  template <class Smoothing, bool artificial_stress>
   void pair_loop(const Smoothing& smoothing);
+  /// Artificial stress R = -eps sum_{sigma_a > 0} sigma_a / rho^2 n_a n_a^T of particle i.
+  MatD<dim> artificial_stress_of(std::size_t i) const;
   /// ASPH: G = H^-1 and |det G| of every particle (real and ghost).
   void update_inverse_tensors();
   /// ASPH: H of real particle i within its limits; records its smallest and largest eigenvalue.
@@ -162,6 +168,7 @@ private:
   std::size_t list_builds_ = 0;
   std::vector<MatD<dim>> sig_; ///< (-p I + s) / rho^2 of every particle, for the pair loop
   std::vector<double> vol_;    ///< m / rho of every particle
+  std::vector<MatD<dim>> art_; ///< artificial stress of every particle (when on)
   long steps_ = 0;
   bool smooth_due_ = false;           ///< ASPH: this step smooths the G field
   std::vector<MatD<dim>> g_smoothed_; ///< ASPH: the smoothed G, summed in the pair loop

@@ -28,13 +28,21 @@ template <int dim>
 struct ScalarSmoothing {
   const double* h;
 
-  bool pair(int i, int j, const Vec<dim>& xij, double r2, Vec<dim>& grad, double& hij) const {
+  bool pair(int i, int j, const Vec<dim>& xij, double r2, Vec<dim>& grad, double& hij,
+            double* w = nullptr) const {
     using K = CubicSpline<dim>;
     hij = 0.5 * (h[i] + h[j]);
     if (r2 >= K::support * K::support * hij * hij) return false;
     const double r = std::sqrt(r2);
     grad = r > 0 ? Vec<dim>(K::derivative(r, hij) / r * xij) : Vec<dim>::Zero();
+    if (w) *w = K::value(r, hij);
     return true;
+  }
+
+  /// The kernel at the particle spacing dx = h_ij / (h/dx), the reference of the artificial stress.
+  double at_spacing(int i, int j, double h_over_dx) const {
+    const double hij = 0.5 * (h[i] + h[j]);
+    return CubicSpline<dim>::value(hij / h_over_dx, hij);
   }
 };
 
@@ -63,6 +71,11 @@ struct TensorSmoothing {
     const double r = std::sqrt(r2);
     hij = (qi > 0 && qj > 0) ? 0.5 * (r / qi + r / qj) : 1.0 / G[i].norm();
     return true;
+  }
+
+  double at_spacing(int i, int j, double h_over_dx) const {
+    using K = CubicSpline<dim>;
+    return 0.5 * K::sigma() * (det_g[i] + det_g[j]) * K::f(1.0 / h_over_dx);
   }
 
   /// The symmetrised kernel value (for tests and the G smoothing).

@@ -12,12 +12,13 @@
 
 namespace {
 
-problems::Scene two_blocks(double cfl) {
+problems::Scene two_blocks(double cfl, double artificial_stress = 0) {
   problems::Scene sc;
   sc.name = "two_blocks";
   sc.dim = 2;
   sc.smoothing_factor = 1.2;
   sc.sph.cfl = cfl;
+  sc.sph.artificial_stress = artificial_stress;
   materials::Material iron;
   iron.name = "armco_iron";
   iron.density = 7850;
@@ -44,8 +45,8 @@ struct Outcome {
   double plastic_strain_max;
 };
 
-Outcome collide(double cfl, double t_end) {
-  const auto sc = two_blocks(cfl);
+Outcome collide(double cfl, double t_end, double artificial_stress = 0) {
+  const auto sc = two_blocks(cfl, artificial_stress);
   sph::ParticleSystem<2> sys(sc.materials, sc.sph, {}, problems::build_particles<2>(sc));
   sys.initialise();
   const auto t0 = sys.totals();
@@ -83,4 +84,12 @@ TEST(Conservation, EnergyErrorFallsWithTheTimeStep) {
   const auto fine = collide(0.1, 4e-6);
   std::printf("energy_rel: CFL 0.3 %.3e, CFL 0.1 %.3e\n", coarse.energy_rel, fine.energy_rel);
   EXPECT_LT(fine.energy_rel, 0.5 * coarse.energy_rel);
+}
+
+TEST(Conservation, ArtificialStressKeepsMomentumAndEnergy) {
+  const auto out = collide(0.3, 4e-6, 0.3);
+  EXPECT_LT(out.momentum_rel, 1e-12);
+  // its force is symmetric in i, j and its work is paired in the energy equation
+  EXPECT_LT(out.energy_rel, 2e-4);
+  std::printf("artificial stress: momentum_rel %.3e energy_rel %.3e\n", out.momentum_rel, out.energy_rel);
 }
