@@ -94,10 +94,62 @@ Observables taylor_shape(const Scene& scene, const sph::Particles<dim>& p) {
 
 } // namespace
 
+/**
+ * plate_penetration (2D): the plate is the scene's block body, the projectile its disc body; the
+ * impact runs along -y. With y_mid the plate's initial mid-plane, t its thickness, dx its spacing:
+ *   crater_diameter_m: among the plate particles within t/4 of y_mid, the widest gap in x whose
+ *     centre lies within one projectile radius of the axis, less dx (the particles' own extent);
+ *   debris: every particle more than t behind the plate's initial rear surface y_rear;
+ *     debris_length_m = y_rear - min y, debris_width_m = max x - min x over the debris;
+ *   projectile_residual_velocity_m_per_s: the projectile's mean velocity along the impact.
+ */
+Observables penetration(const Scene& scene, const sph::Particles<2>& p) {
+  const BodySpec* plate = nullptr;
+  const BodySpec* projectile = nullptr;
+  for (const auto& b : scene.bodies)
+    (b.shape == BodySpec::Shape::block ? plate : projectile) = &b;
+  if (!plate || !projectile) return {};
+  const double t = plate->size[1], dx = body_spacing(*plate);
+  const double y_mid = plate->lower_corner[1] + 0.5 * t, y_rear = plate->lower_corner[1];
+  const double axis = projectile->centre[0];
+  std::vector<double> xs;
+  double debris_min_y = std::numeric_limits<double>::infinity();
+  double debris_lo = debris_min_y, debris_hi = -debris_min_y;
+  double proj_mass = 0, proj_momentum = 0;
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    if (p.material[i] == plate->material && std::abs(p.x[i][1] - y_mid) <= 0.25 * t)
+      xs.push_back(p.x[i][0]);
+    if (p.x[i][1] < y_rear - t) {
+      debris_min_y = std::min(debris_min_y, p.x[i][1]);
+      debris_lo = std::min(debris_lo, p.x[i][0]);
+      debris_hi = std::max(debris_hi, p.x[i][0]);
+    }
+    if (p.material[i] == projectile->material) {
+      proj_mass += p.m[i];
+      proj_momentum += p.m[i] * p.v[i][1];
+    }
+  }
+  std::sort(xs.begin(), xs.end());
+  double crater = 0;
+  for (std::size_t k = 1; k < xs.size(); ++k)
+    if (std::abs(0.5 * (xs[k] + xs[k - 1]) - axis) <= projectile->radius)
+      crater = std::max(crater, xs[k] - xs[k - 1] - dx);
+  const bool debris = debris_hi > debris_lo;
+  const double length = debris ? y_rear - debris_min_y : 0.0;
+  const double width = debris ? debris_hi - debris_lo : 0.0;
+  return {{"crater_diameter_m", crater},
+          {"debris_length_m", length},
+          {"debris_width_m", width},
+          {"debris_length_over_width", width > 0 ? length / width : 0.0},
+          {"projectile_residual_velocity_m_per_s", proj_mass > 0 ? -proj_momentum / proj_mass : 0.0}};
+}
+
 template <int dim>
 Observables measure(const Scene& scene, const sph::Particles<dim>& particles) {
   if (scene.name == "taylor_plate" || scene.name == "taylor_bar_3d")
     return taylor_shape<dim>(scene, particles);
+  if constexpr (dim == 2)
+    if (scene.name == "plate_penetration") return penetration(scene, particles);
   return {};
 }
 
