@@ -70,11 +70,32 @@ void Simulation<dim>::run() {
   long step = 0;
   double pairs = 0;
   long last_frame = -1;
-  auto frame = [&] {
-    if (scene_.write_frames && last_frame != step) {
-      writer.write(*system_, t, step);
-      last_frame = step;
+  // history.csv: per material, the mass-averaged velocity, at every frame (e.g. the projectile's
+  // residual velocity in the penetration scenes)
+  std::ostringstream history;
+  history << "t_s";
+  for (const auto& m : scene_.materials)
+    for (int d = 0; d < dim; ++d) history << ",v" << "xyz"[d] << "_" << m.name << "_m_per_s";
+  history << "\n";
+  auto record = [&] {
+    const auto& p = system_->particles();
+    std::vector<double> mass(scene_.materials.size(), 0.0);
+    std::vector<sph::Vec<dim>> mom(scene_.materials.size(), sph::Vec<dim>::Zero());
+    for (std::size_t i = 0; i < p.n_real; ++i) {
+      mass[p.material[i]] += p.m[i];
+      mom[p.material[i]] += p.m[i] * p.v[i];
     }
+    history << t;
+    for (std::size_t k = 0; k < mass.size(); ++k)
+      for (int d = 0; d < dim; ++d) history << "," << (mass[k] > 0 ? mom[k][d] / mass[k] : 0.0);
+    history << "\n";
+    io::write_atomically((fs::path(scene_.output_dir) / "history.csv").string(), history.str());
+  };
+  auto frame = [&] {
+    if (last_frame == step) return;
+    if (scene_.write_frames) writer.write(*system_, t, step);
+    record();
+    last_frame = step;
   };
 
   system_->initialise();

@@ -91,6 +91,8 @@ void declare_material(ParameterHandler& ph) {
   ph.leave_subsection();
   ph.declare_entry("Specific heat", "0", Patterns::Double(0), "c_p [J/(kg K)]; 0: no heating");
   ph.declare_entry("Taylor-Quinney coefficient", "0.9", Patterns::Double(0, 1));
+  ph.declare_entry("Temperature", "plastic_work", Patterns::Selection("plastic_work|internal_energy"),
+                   "plastic_work: T = T0 + sum chi Y d_eps_p / (rho c_p); internal_energy: T = T0 + e / c_p");
   ph.declare_entry("Initial temperature", "294", Patterns::Double(0), "[K]");
 }
 
@@ -309,6 +311,7 @@ public:
     }
     m.specific_heat = ph_.get_double("Specific heat");
     m.taylor_quinney = ph_.get_double("Taylor-Quinney coefficient");
+    m.temperature_from_energy = ph_.get("Temperature") == "internal_energy";
     m.initial_temperature = ph_.get_double("Initial temperature");
     ph_.leave_subsection();
     return m;

@@ -20,6 +20,14 @@ struct Material {
   double specific_heat = 0.0;         ///< c_p [J/(kg K)]; 0 disables plastic heating
   double taylor_quinney = 0.9;        ///< fraction of plastic work that heats
   double initial_temperature = 294.0; ///< [K]
+  /// Temperature from the specific internal energy, T = T0 + e / c_p (all the stress power heats),
+  /// instead of from the plastic work alone, T = T0 + sum chi Y d_eps_p / (rho c_p).
+  bool temperature_from_energy = false;
+
+  /// The temperature of a point with specific internal energy e, if temperature_from_energy.
+  double temperature_of_energy(double e) const {
+    return specific_heat > 0.0 ? initial_temperature + e / specific_heat : initial_temperature;
+  }
 
   bool has_strength() const { return strength->shear_modulus() > 0.0; }
 

@@ -381,11 +381,12 @@ template <int dim>
 void ParticleSystem<dim>::return_to_yield(std::size_t i, bool record) {
   const auto& mat = materials_[p_.material[i]];
   if (!mat.has_strength()) return;
+  if (record && mat.temperature_from_energy) p_.T[i] = mat.temperature_of_energy(p_.e[i]);
   const double y = mat.strength->yield_stress({p_.eps_p[i], r_.eq_rate[i], p_.T[i]});
   const double d_eps = materials::radial_return(p_.s[i], y, mat.strength->shear_modulus());
   if (record && d_eps > 0) {
     p_.eps_p[i] += d_eps;
-    p_.T[i] += mat.plastic_heating(y, d_eps, p_.rho[i]);
+    if (!mat.temperature_from_energy) p_.T[i] += mat.plastic_heating(y, d_eps, p_.rho[i]);
   }
 }
 

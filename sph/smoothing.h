@@ -33,9 +33,12 @@ struct ScalarSmoothing {
     using K = CubicSpline<dim>;
     hij = 0.5 * (h[i] + h[j]);
     if (r2 >= K::support * K::support * hij * hij) return false;
-    const double r = std::sqrt(r2);
-    grad = r > 0 ? Vec<dim>(K::derivative(r, hij) / r * xij) : Vec<dim>::Zero();
-    if (w) *w = K::value(r, hij);
+    // the kernel's derivative with two divisions: 1/h and 1/r
+    const double inv_h = 1.0 / hij, r = std::sqrt(r2), q = r * inv_h;
+    double norm = K::sigma() * inv_h;
+    for (int d = 1; d < dim; ++d) norm *= inv_h;
+    grad = r > 0 ? Vec<dim>((norm * inv_h * K::df(q) / r) * xij) : Vec<dim>::Zero();
+    if (w) *w = norm * K::f(q);
     return true;
   }
 

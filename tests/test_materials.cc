@@ -4,6 +4,7 @@
  *        Johnson–Cook limits.
  */
 #include "materials/eos.h"
+#include "materials/material.h"
 #include "materials/strength.h"
 #include "materials/stress_update.h"
 
@@ -130,6 +131,18 @@ TEST(Jaumann, ShearTermIsTwiceShearModulusTimesDeviatoricRate) {
   EXPECT_NEAR(rate(0, 0), 2 * 45e9 * (-1e3 * 2.0 / 3.0), 1e-12 * 6e13);
   EXPECT_NEAR(rate(1, 1), 2 * 45e9 * (1e3 / 3.0), 1e-12 * 6e13);
   EXPECT_NEAR(rate.trace(), 0.0, 1e-12 * 6e13);
+}
+
+TEST(Material, TemperatureFromPlasticWorkOrInternalEnergy) {
+  Material m;
+  m.specific_heat = 452.0;
+  m.taylor_quinney = 0.9;
+  m.initial_temperature = 273.0;
+  // chi Y d_eps / (rho c_p): 0.9 * 175 MPa * 0.1 / (7890 * 452)
+  EXPECT_NEAR(m.plastic_heating(175e6, 0.1, 7890.0), 0.9 * 175e6 * 0.1 / (7890.0 * 452.0), 1e-12);
+  EXPECT_NEAR(m.temperature_of_energy(452.0 * 100.0), 373.0, 1e-12);
+  m.specific_heat = 0.0; // no c_p: no heating
+  EXPECT_EQ(m.plastic_heating(175e6, 0.1, 7890.0), 0.0);
 }
 
 TEST(JohnsonCook, ReducesToAAtReferenceState) {
