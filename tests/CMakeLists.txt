@@ -29,10 +29,19 @@ foreach(variant sph asph)
                        FIXTURES_SETUP taylor_plate_${variant} LABELS regression)
 endforeach()
 
+add_test(NAME run_plate_penetration_sph
+         COMMAND impact run ${PROJECT_SOURCE_DIR}/problems/plate_penetration/sph.prm
+                 --output ${IMPACT_TEST_OUTPUT}/plate_penetration_sph --quiet)
+set_tests_properties(run_plate_penetration_sph PROPERTIES FIXTURES_SETUP plate_penetration_sph
+                     LABELS regression TIMEOUT 600)
+
 add_executable(regression_tests test_regression.cc)
 target_link_libraries(regression_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 add_test(NAME regression_taylor_plate_sph COMMAND regression_tests --gtest_filter=TaylorPlate.Sph*)
 set_tests_properties(regression_taylor_plate_sph PROPERTIES FIXTURES_REQUIRED taylor_plate_sph
+                     ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
+add_test(NAME regression_plate_penetration_sph COMMAND regression_tests --gtest_filter=PlatePenetration.Sph*)
+set_tests_properties(regression_plate_penetration_sph PROPERTIES FIXTURES_REQUIRED plate_penetration_sph
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
 add_test(NAME regression_taylor_plate_asph COMMAND regression_tests --gtest_filter=TaylorPlate.Asph*)
 set_tests_properties(regression_taylor_plate_asph PROPERTIES FIXTURES_REQUIRED taylor_plate_asph
@@ -52,6 +61,12 @@ if(PVBATCH AND XVFB_RUN)
            COMMAND ${XVFB_RUN} -a ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_ellipses.py
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_asph/taylor_plate_asph.pvd
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_asph/final_ellipses.png)
+  add_test(NAME paraview_plate_penetration_sph
+           COMMAND ${XVFB_RUN} -a ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_penetration.py
+                   ${IMPACT_TEST_OUTPUT}/plate_penetration_sph/plate_penetration_sph.pvd
+                   ${IMPACT_TEST_OUTPUT}/plate_penetration_sph/debris_cloud.png)
+  set_tests_properties(paraview_plate_penetration_sph PROPERTIES
+                       FIXTURES_REQUIRED plate_penetration_sph LABELS regression TIMEOUT 300)
   set_tests_properties(paraview_taylor_plate_asph_ellipses PROPERTIES
                        FIXTURES_REQUIRED taylor_plate_asph LABELS regression TIMEOUT 300)
 endif()

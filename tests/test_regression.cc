@@ -57,3 +57,24 @@ TEST(TaylorPlate, AsphShapeWithinTheSpreadOfTable1) {
   EXPECT_EQ(s["conservation"]["mass_rel"].get<double>(), 0.0);
   EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), 1e-3);
 }
+
+TEST(PlatePenetration, SphCraterAndDebrisWithinTable3) {
+  const auto s = summary("plate_penetration_sph");
+  EXPECT_EQ(s["status"], "completed");
+  EXPECT_NEAR(s["run"]["end_time_s"].get<double>(), 2e-5, 1e-12);
+  const auto& o = s["observables"];
+  const double crater = o["crater_diameter_m"], ratio = o["debris_length_over_width"];
+  std::printf("crater %.3f cm, debris L/W %.3f, residual velocity %.0f m/s\n", 100 * crater, ratio,
+              o["projectile_residual_velocity_m_per_s"].get<double>());
+  // Table 3: experiment 2.75 (with lip) - 3.45 cm (without), SPH 3.35-3.5, ASPH 3.15; L/W 1.11-1.39
+  EXPECT_GE(crater, 0.026);
+  EXPECT_LE(crater, 0.037);
+  EXPECT_GE(ratio, 1.1);
+  EXPECT_LE(ratio, 1.6);
+  // the projectile went through and slowed down
+  EXPECT_GT(o["projectile_residual_velocity_m_per_s"].get<double>(), 1000.0);
+  EXPECT_LT(o["projectile_residual_velocity_m_per_s"].get<double>(), 6180.0);
+  // no walls: momentum to round-off over 3300 steps; energy: measured 9e-5, bound 1e-3
+  EXPECT_LT(s["conservation"]["momentum_rel"].get<double>(), 1e-12);
+  EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), 1e-3);
+}
