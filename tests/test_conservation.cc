@@ -93,3 +93,34 @@ TEST(Conservation, ArtificialStressKeepsMomentumAndEnergy) {
   EXPECT_LT(out.energy_rel, 2e-4);
   std::printf("artificial stress: momentum_rel %.3e energy_rel %.3e\n", out.momentum_rel, out.energy_rel);
 }
+
+TEST(Vacuum, ParticleWithoutNeighboursMovesBallistically) {
+  // one particle far from a small block: no neighbours, no division by zero, a straight line
+  auto sc = two_blocks(0.3);
+  sc.bodies.resize(1);
+  auto particles = problems::build_particles<2>(sc);
+  const std::size_t lone = particles.size();
+  problems::add_body<2>(sc, sc.bodies[0], particles); // a copy of the block ...
+  for (std::size_t i = lone; i < particles.size(); ++i) particles.x[i][1] += 1.0; // ... 1 m away
+  particles.resize(lone + 1);                                                  // keep one of it
+  particles.n_real = particles.size();
+  particles.v[lone] = {1000.0, -3000.0};
+  const sph::Vec<2> x0 = particles.x[lone];
+  for (const bool asph : {false, true}) {
+    auto opt = sc.sph;
+    opt.asph = asph;
+    sph::ParticleSystem<2> sys(sc.materials, opt, {}, particles);
+    sys.initialise();
+    double t = 0;
+    for (int k = 0; k < 200; ++k) {
+      const double dt = std::min(sys.stable_time_step().dt, 1e-8);
+      sys.advance(dt);
+      t += dt;
+    }
+    sys.check_finite();
+    const auto& p = sys.particles();
+    EXPECT_LT((p.x[lone] - (x0 + t * sph::Vec<2>(1000.0, -3000.0))).norm(), 1e-12);
+    EXPECT_EQ(p.rho[lone], 7850.0);
+    EXPECT_EQ(p.v[lone], sph::Vec<2>(1000.0, -3000.0));
+  }
+}
