@@ -4,54 +4,26 @@ values on the last frame, and renders it coloured by plastic strain.
 
 usage: xvfb-run -a pvbatch tests/paraview_check.py RUN.pvd OUT.png
 """
-import math
+import os
 import sys
 
-from paraview.simple import (ColorBy, GetActiveViewOrCreate, GetAnimationScene, GetColorTransferFunction,
-                             GetDisplayProperties, GetScalarBar, OpenDataFile, Render, ResetCamera, SaveScreenshot, Show,
-                             UpdatePipeline)
-from paraview import servermanager
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from pv_common import check_finite, dark_colour_bar, open_last_frame, white_view  # noqa: E402
+from paraview.simple import ColorBy, GetColorTransferFunction, Render, ResetCamera, SaveScreenshot, Show  # noqa: E402
 
 REQUIRED = ["density_kg_per_m3", "pressure_Pa", "velocity_m_per_s", "deviatoric_stress_Pa", "von_mises_Pa",
             "plastic_strain", "internal_energy_J_per_kg", "smoothing_length_m", "material"]
 
 pvd, png = sys.argv[1], sys.argv[2]
-reader = OpenDataFile(pvd)
-times = reader.TimestepValues
-if not times:
-    sys.exit("no time steps in " + pvd)
-last = times[-1]
-UpdatePipeline(time=last, proxy=reader)
-data = servermanager.Fetch(reader)
-points = data.GetPointData()
-n = data.GetNumberOfPoints()
-if n == 0:
+reader, data, last = open_last_frame(pvd)
+if data.GetNumberOfPoints() == 0:
     sys.exit("no particles in the last frame")
-for name in REQUIRED:
-    array = points.GetArray(name)
-    if array is None:
-        sys.exit("missing array " + name)
-    for i in range(array.GetNumberOfTuples()):
-        for c in range(array.GetNumberOfComponents()):
-            if not math.isfinite(array.GetComponent(i, c)):
-                sys.exit("non-finite %s at particle %d" % (name, i))
-eps = points.GetArray("plastic_strain").GetRange()
-print("frames %d, last t = %.3e s, %d particles, plastic strain %.3f..%.3f" % (len(times), last, n, eps[0], eps[1]))
+check_finite(data, REQUIRED)
+eps = data.GetPointData().GetArray("plastic_strain").GetRange()
+print("frames %d, last t = %.3e s, %d particles, plastic strain %.3f..%.3f"
+      % (len(reader.TimestepValues), last, data.GetNumberOfPoints(), eps[0], eps[1]))
 
-scene = GetAnimationScene()
-scene.UpdateAnimationUsingDataTimeSteps()
-scene.AnimationTime = last
-view = GetActiveViewOrCreate("RenderView")
-view.ViewSize = [900, 900]
-try:
-    view.UseColorPaletteForBackground = 0  # ParaView >= 5.10: otherwise the palette wins
-except AttributeError:
-    pass
-view.Background = [1, 1, 1]
-try:
-    view.OrientationAxesVisibility = 0
-except AttributeError:
-    pass
+view = white_view(900, 900)
 display = Show(reader, view)
 display.SetRepresentationType("Points")
 display.PointSize = 6
@@ -61,11 +33,7 @@ lut = GetColorTransferFunction("plastic_strain")
 lut.ApplyPreset("Viridis (matplotlib)", True)
 lut.RescaleTransferFunction(0.0, max(eps[1], 1e-6))
 display.SetScalarBarVisibility(view, True)
-bar = GetScalarBar(lut, view)
-bar.Title = "plastic strain"
-bar.ComponentTitle = ""
-bar.TitleColor = [0, 0, 0]
-bar.LabelColor = [0, 0, 0]
+dark_colour_bar(lut, view, "plastic strain")
 view.CameraPosition = [0, 0.011, 0.08]
 view.CameraFocalPoint = [0, 0.011, 0]
 view.CameraViewUp = [0, 1, 0]

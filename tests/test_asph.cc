@@ -6,6 +6,7 @@
 #include "problems/builders.h"
 #include "sph/particle_system.h"
 #include "sph/smoothing.h"
+#include "two_blocks.h"
 
 #include <gtest/gtest.h>
 
@@ -180,44 +181,13 @@ TEST(AsphEvolution, LatticeUnderUniformCompressionFollowsTheCompressionRatio) {
 }
 
 TEST(AsphConservation, MomentumToRoundOffInACollision) {
-  problems::Scene sc;
-  sc.dim = 2;
-  sc.smoothing_factor = 1.2;
-  sc.sph.asph = true;
-  materials::Material iron;
-  iron.density = 7850;
-  iron.eos = std::make_shared<materials::MieGruneisen>(7850, 3630, 1.8, 1.81);
-  iron.strength = std::make_shared<materials::ElasticPerfectlyPlastic>(80e9, 0.6e9);
-  sc.materials = {iron};
-  const double dx = 0.5e-3;
-  problems::BodySpec a;
-  a.lower_corner = {0.0, 0.0};
-  a.size = {12 * dx, 10 * dx};
-  a.counts = {12, 10};
-  a.velocity = {300.0, 20.0};
-  problems::BodySpec b = a;
-  b.lower_corner = {13 * dx, -3 * dx};
-  b.size = {8 * dx, 14 * dx};
-  b.counts = {8, 14};
-  b.velocity = {-250.0, 0.0};
-  sc.bodies = {a, b};
-  sph::ParticleSystem<2> sys(sc.materials, sc.sph, {}, problems::build_particles<2>(sc));
-  sys.initialise();
-  const auto t0 = sys.totals();
-  double t = 0;
-  while (t < 4e-6) {
-    const double dt = sys.stable_time_step().dt;
-    sys.advance(dt);
-    t += dt;
-  }
-  sys.check_finite();
-  const auto t1 = sys.totals();
-  EXPECT_LT((t1.momentum - t0.momentum).norm() / t0.momentum_scale, 1e-12);
-  EXPECT_LT(std::abs(t1.total() - t0.total()) / t0.total(), 1e-3);
+  const auto out = test_scenes::collide(test_scenes::two_blocks(0.3, 0.0, true), 4e-6);
+  EXPECT_LT(out.momentum_rel, 1e-12);
+  EXPECT_LT(out.energy_rel, 1e-3);
   // and the kernels did become anisotropic
   double ratio = 1;
-  for (std::size_t i = 0; i < sys.n_real(); ++i) {
-    Eigen::SelfAdjointEigenSolver<sph::MatD<2>> es(sys.particles().H[i]);
+  for (std::size_t i = 0; i < out.final_state.n_real; ++i) {
+    Eigen::SelfAdjointEigenSolver<sph::MatD<2>> es(out.final_state.H[i]);
     ratio = std::max(ratio, es.eigenvalues()[1] / es.eigenvalues()[0]);
   }
   EXPECT_GT(ratio, 1.2);

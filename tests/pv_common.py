@@ -1,0 +1,59 @@
+"""@file tests/pv_common.py
+@brief What the pvbatch scripts share: open a series at its last frame, check arrays are finite,
+a white render view, a readable colour bar.
+"""
+import math
+import sys
+
+from paraview import servermanager
+from paraview.simple import (GetActiveViewOrCreate, GetAnimationScene, GetScalarBar, OpenDataFile,
+                             UpdatePipeline)
+
+
+def open_last_frame(pvd):
+    """The reader of a .pvd series, its fetched last frame, and that frame's time."""
+    reader = OpenDataFile(pvd)
+    times = list(reader.TimestepValues)
+    if not times:
+        sys.exit("no time steps in " + pvd)
+    last = times[-1]
+    UpdatePipeline(time=last, proxy=reader)
+    GetAnimationScene().UpdateAnimationUsingDataTimeSteps()
+    GetAnimationScene().AnimationTime = last
+    return reader, servermanager.Fetch(reader), last
+
+
+def check_finite(data, names):
+    """Exit with a message naming the array and particle unless every named array is present and finite."""
+    points = data.GetPointData()
+    for name in names:
+        array = points.GetArray(name)
+        if array is None:
+            sys.exit("missing array " + name)
+        for i in range(array.GetNumberOfTuples()):
+            for c in range(array.GetNumberOfComponents()):
+                if not math.isfinite(array.GetComponent(i, c)):
+                    sys.exit("non-finite %s at particle %d" % (name, i))
+
+
+def white_view(width, height):
+    view = GetActiveViewOrCreate("RenderView")
+    view.ViewSize = [width, height]
+    try:
+        view.UseColorPaletteForBackground = 0  # ParaView >= 5.10: otherwise the palette wins
+        view.OrientationAxesVisibility = 0
+    except AttributeError:
+        pass
+    view.Background = [1, 1, 1]
+    return view
+
+
+def dark_colour_bar(lut, view, title, location=None):
+    bar = GetScalarBar(lut, view)
+    bar.Title = title
+    bar.ComponentTitle = ""
+    bar.TitleColor = [0, 0, 0]
+    bar.LabelColor = [0, 0, 0]
+    if location:
+        bar.WindowLocation = location
+    return bar
