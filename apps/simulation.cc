@@ -102,10 +102,19 @@ void Simulation<dim>::run() {
   initial_ = system_->totals();
   frame();
   sph::TimeStepVote vote{0, "start", -1};
+  double dt_first = 0;
   try {
     system_->check_finite();
     while (t < scene_.end_time * (1 - 1e-12) && step < scene_.max_steps) {
       vote = system_->stable_time_step();
+      if (step == 0) dt_first = vote.dt;
+      const double floor = std::max(scene_.min_dt, scene_.min_dt_fraction * dt_first);
+      if (!(vote.dt >= floor)) {
+        std::ostringstream msg;
+        msg << "the stable time step " << vote.dt << " s (" << vote.reason << " at particle "
+            << vote.index << ") fell below the floor " << floor << " s";
+        throw sph::StateError(msg.str(), vote.index);
+      }
       const double dt = std::min(vote.dt, scene_.end_time - t);
       system_->advance(dt);
       t += dt;

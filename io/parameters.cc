@@ -9,6 +9,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -125,6 +126,12 @@ void declare_all(ParameterHandler& ph, const Counts& n) {
   ph.declare_entry("End time", "1e-4", Patterns::Double(0), "[s]");
   ph.declare_entry("CFL", "0.3", Patterns::Double(1e-3, 1.0), "Courant number");
   ph.declare_entry("Maximum steps", "10000000", Patterns::Integer(1));
+  ph.declare_entry("Minimum time step", "0", Patterns::Double(0),
+                   "stop (exit 3) if the stable step falls below this [s]; 0: off");
+  ph.declare_entry("Minimum time step fraction", "1e-3", Patterns::Double(0, 1),
+                   "stop (exit 3) if the stable step falls below this fraction of the first; 0: off");
+  ph.declare_entry("Maximum particles", "50000000", Patterns::Integer(1),
+                   "refuse a scene whose bodies make more particles than this (memory guard)");
   ph.leave_subsection();
   ph.enter_subsection("Output");
   ph.declare_entry("Directory", "", Patterns::Anything(),
@@ -411,6 +418,9 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   sc.end_time = ph.get_double("End time");
   sc.sph.cfl = ph.get_double("CFL");
   sc.max_steps = ph.get_integer("Maximum steps");
+  sc.min_dt = ph.get_double("Minimum time step");
+  sc.min_dt_fraction = ph.get_double("Minimum time step fraction");
+  sc.max_particles = ph.get_integer("Maximum particles");
   ph.leave_subsection();
 
   ph.enter_subsection("Output");
@@ -441,6 +451,19 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   for (int k = 1; k <= n.materials; ++k) sc.materials.push_back(reader.material(k));
   for (int k = 1; k <= n.bodies; ++k) sc.bodies.push_back(reader.body(k, sc.dim, n.materials));
   for (int k = 1; k <= n.walls; ++k) sc.walls.push_back(reader.wall(k, sc.dim));
+  double particles = 0;
+  for (const auto& b : sc.bodies) {
+    double count = 1;
+    if (b.shape == problems::BodySpec::Shape::block)
+      for (int c : b.counts) count *= c;
+    else
+      count = M_PI * (b.radius / b.spacing) * (b.radius / b.spacing);
+    particles += count;
+  }
+  if (particles > double(sc.max_particles))
+    throw ParameterError(file + ": the bodies make about " + std::to_string(long(particles)) +
+                         " particles, more than Time/Maximum particles = " +
+                         std::to_string(sc.max_particles));
 
   if (effective) {
     std::ostringstream out;

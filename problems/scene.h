@@ -45,6 +45,9 @@ struct Scene {
 
   double end_time = 0;
   long max_steps = 0;
+  double min_dt = 0;           ///< stop if the stable step falls below this [s]
+  double min_dt_fraction = 0;  ///< ... or below this fraction of the first step
+  long max_particles = 0;      ///< refuse scenes with more particles (memory guard)
   double smoothing_factor = 1.2; ///< h = factor x particle spacing
   sph::SphOptions sph;
 

@@ -12,12 +12,11 @@ target_link_libraries(io_tests PRIVATE simulation GTest::gtest_main)
 target_compile_definitions(io_tests PRIVATE IMPACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(io_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-# `impact` itself: bad input exits with code 2 and names what is wrong
-add_test(NAME cli_missing_scene_exits_2
-         COMMAND bash -c "$<TARGET_FILE:impact> run no_such_scene.prm; test $? -eq 2")
-add_test(NAME cli_bad_override_exits_2
-         COMMAND bash -c "$<TARGET_FILE:impact> run ${PROJECT_SOURCE_DIR}/problems/taylor_plate/sph.prm --set Time/CFL=9 2>&1 | grep -q CFL && { $<TARGET_FILE:impact> run ${PROJECT_SOURCE_DIR}/problems/taylor_plate/sph.prm --set Time/CFL=9; test $? -eq 2; }")
-set_tests_properties(cli_missing_scene_exits_2 cli_bad_override_exits_2 PROPERTIES LABELS unit)
+# `impact` itself: bad input exits with code 2 and names what is wrong; a bad run exits with 3
+add_test(NAME cli_checks
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.sh $<TARGET_FILE:impact>
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test-output/cli)
+set_tests_properties(cli_checks PROPERTIES LABELS unit)
 
 # regression: the paper's scenes, run by the real executable, then checked
 set(IMPACT_TEST_OUTPUT ${PROJECT_BINARY_DIR}/test-output)
