@@ -7,6 +7,7 @@
  * (non-finite or non-physical state; its last frame and summary are written).
  */
 #include "apps/simulation.h"
+#include "io/checkpoint.h"
 #include "io/parameters.h"
 
 #include <CLI/CLI.hpp>
@@ -28,6 +29,8 @@ int main(int argc, char** argv) {
   run->add_option("--set", overrides, "override a parameter: Section/Key=value (repeatable)");
   run->add_option("--threads,-j", threads, "threads (default: OpenMP's)")->check(CLI::Range(1, 1024));
   run->add_flag("--quiet,-q", quiet, "no progress line");
+  std::string restart;
+  run->add_option("--restart", restart, "continue from this HDF5 checkpoint (written as checkpoint.h5)");
 
   auto* params = cli.add_subcommand("params", "print every parameter with its documentation");
 
@@ -49,12 +52,16 @@ int main(int argc, char** argv) {
     if (!output_dir.empty()) scene.output_dir = output_dir;
     scene.threads = threads;
     scene.quiet = quiet;
+    scene.restart_file = restart;
     const auto summary = app::run_scene(scene, effective);
     if (!quiet)
       std::fprintf(stderr, "impact: %s done in %.2f s, %ld steps; summary in %s/summary.json\n",
                    scene_file.c_str(), summary.wall_s, summary.steps, scene.output_dir.c_str());
     return 0;
   } catch (const io::ParameterError& e) {
+    std::fprintf(stderr, "impact: error: %s\n", e.what());
+    return 2;
+  } catch (const io::CheckpointError& e) {
     std::fprintf(stderr, "impact: error: %s\n", e.what());
     return 2;
   } catch (const app::RunError& e) {

@@ -4,6 +4,7 @@
  */
 #include "apps/simulation.h"
 
+#include "io/checkpoint.h"
 #include "io/output.h"
 #include "io/progress.h"
 #include "problems/builders.h"
@@ -15,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <sstream>
 
 namespace app {
@@ -63,7 +65,8 @@ void Simulation<dim>::run() {
   auto wall = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  io::FrameWriter writer(scene_.output_dir, scene_.name + (scene_.variant.empty() ? "" : "_" + scene_.variant));
+  const std::string base = scene_.name + (scene_.variant.empty() ? "" : "_" + scene_.variant);
+  const std::string checkpoint_path = (fs::path(scene_.output_dir) / "checkpoint.h5").string();
   io::Progress progress(scene_.quiet, scene_.end_time);
 
   double t = 0;
@@ -77,6 +80,7 @@ void Simulation<dim>::run() {
   for (const auto& m : scene_.materials)
     for (int d = 0; d < dim; ++d) history << ",v" << "xyz"[d] << "_" << m.name << "_m_per_s";
   history << "\n";
+  std::string history_name = "history.csv";
   auto record = [&] {
     const auto& p = system_->particles();
     std::vector<double> mass(scene_.materials.size(), 0.0);
@@ -89,17 +93,36 @@ void Simulation<dim>::run() {
     for (std::size_t k = 0; k < mass.size(); ++k)
       for (int d = 0; d < dim; ++d) history << "," << (mass[k] > 0 ? mom[k][d] / mass[k] : 0.0);
     history << "\n";
-    io::write_atomically((fs::path(scene_.output_dir) / "history.csv").string(), history.str());
+    io::write_atomically((fs::path(scene_.output_dir) / history_name).string(), history.str());
   };
-  auto frame = [&] {
+  std::function<void()> frame;
+
+  system_->initialise();
+  if (!scene_.restart_file.empty()) {
+    const auto c = io::read_checkpoint<dim>(scene_.restart_file);
+    if (c.scene != scene_.name || c.method != problems::to_string(scene_.method))
+      throw io::CheckpointError(scene_.restart_file + ": a checkpoint of " + c.scene + " (" + c.method +
+                                "), not of " + scene_.name + " (" + problems::to_string(scene_.method) + ")");
+    system_->restore(c.state);
+    t = c.time;
+    step = c.step;
+    history_name = "history_restart_" + std::to_string(step) + ".csv";
+  }
+  // a restarted run writes its own series beside the first one
+  io::FrameWriter writer(scene_.output_dir,
+                         step == 0 ? base : base + "_restart_" + std::to_string(step),
+                         step == 0 ? "particles" : "particles_r" + std::to_string(step));
+  auto checkpoint = [&] {
+    io::write_checkpoint<dim>(checkpoint_path,
+                              {scene_.name, problems::to_string(scene_.method), t, step, system_->snapshot()});
+  };
+  initial_ = system_->totals(); // conservation is measured from the start of this run
+  frame = [&] {
     if (last_frame == step) return;
     if (scene_.write_frames) writer.write(*system_, t, step);
     record();
     last_frame = step;
   };
-
-  system_->initialise();
-  initial_ = system_->totals();
   frame();
   sph::TimeStepVote vote{0, "start", -1};
   double dt_first = 0;
@@ -122,6 +145,7 @@ void Simulation<dim>::run() {
       pairs += double(system_->pair_interactions());
       system_->check_finite();
       if (scene_.frame_interval > 0 && step % scene_.frame_interval == 0) frame();
+      if (scene_.checkpoint_interval > 0 && step % scene_.checkpoint_interval == 0) checkpoint();
       progress.update(step, t, dt, vote.reason + " @" + std::to_string(vote.index),
                       system_->n_real());
     }
@@ -129,7 +153,8 @@ void Simulation<dim>::run() {
     progress.finish();
     std::ostringstream msg;
     msg << "step " << step + 1 << ", t = " << t << " s: " << e.what();
-    frame(); // the last state, for inspection
+    frame(); // the last state, for inspection, and a checkpoint of it
+    checkpoint();
     fill_summary(step, t, wall(), pairs);
     summary_.status = "error: " + msg.str();
     io::write_summary(summary_path, summary_);
@@ -138,6 +163,7 @@ void Simulation<dim>::run() {
   progress.update(step, t, vote.dt, vote.reason, system_->n_real(), true);
   progress.finish();
   frame();
+  checkpoint();
   fill_summary(step, t, wall(), pairs);
   io::write_summary(summary_path, summary_);
 }

@@ -41,8 +41,8 @@ void write_atomically(const std::string& path, const std::string& content) {
   fs::rename(tmp, path);
 }
 
-FrameWriter::FrameWriter(std::string dir, std::string basename)
-    : dir_(std::move(dir)), basename_(std::move(basename)) {
+FrameWriter::FrameWriter(std::string dir, std::string basename, std::string prefix)
+    : dir_(std::move(dir)), basename_(std::move(basename)), prefix_(std::move(prefix)) {
   fs::create_directories(fs::path(dir_) / "frames");
 }
 
@@ -154,7 +154,7 @@ void FrameWriter::write(const sph::ParticleSystem<dim>& system, double time, lon
     pd->AddArray(a);
 
   std::ostringstream name;
-  name << "frames/particles_" << std::setw(6) << std::setfill('0') << records_.size() << ".vtp";
+  name << "frames/" << prefix_ << "_" << std::setw(6) << std::setfill('0') << records_.size() << ".vtp";
   const fs::path final_path = fs::path(dir_) / name.str();
   const std::string tmp = final_path.string() + ".tmp";
   vtkNew<vtkXMLPolyDataWriter> writer;

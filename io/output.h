@@ -18,8 +18,8 @@ void write_atomically(const std::string& path, const std::string& content);
 
 class FrameWriter {
 public:
-  /// Frames go to `dir`/frames/, the series to `dir`/`basename`.pvd.
-  FrameWriter(std::string dir, std::string basename);
+  /// Frames go to `dir`/frames/`prefix`_NNNNNN.vtp, the series to `dir`/`basename`.pvd.
+  FrameWriter(std::string dir, std::string basename, std::string prefix = "particles");
 
   template <int dim>
   void write(const sph::ParticleSystem<dim>& system, double time, long step);
@@ -29,7 +29,7 @@ public:
 private:
   void write_series() const;
 
-  std::string dir_, basename_;
+  std::string dir_, basename_, prefix_;
   std::vector<std::pair<double, std::string>> records_;
 };
 

@@ -139,6 +139,8 @@ void declare_all(ParameterHandler& ph, const Counts& n) {
   ph.declare_entry("Frame interval", "100", Patterns::Integer(0),
                    "steps between frames; 0 writes the first and the last only");
   ph.declare_entry("Write frames", "true", Patterns::Bool());
+  ph.declare_entry("Checkpoint interval", "0", Patterns::Integer(0),
+                   "steps between HDF5 checkpoints; 0: only at the end and when a run stops");
   ph.leave_subsection();
   ph.enter_subsection("SPH");
   ph.declare_entry("Smoothing length factor", "1.2", Patterns::Double(0.5, 4.0),
@@ -429,6 +431,7 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
     sc.output_dir = "output/" + sc.name + (sc.variant.empty() ? "" : "_" + sc.variant);
   sc.frame_interval = ph.get_integer("Frame interval");
   sc.write_frames = ph.get_bool("Write frames");
+  sc.checkpoint_interval = ph.get_integer("Checkpoint interval");
   ph.leave_subsection();
 
   ph.enter_subsection("SPH");

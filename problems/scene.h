@@ -57,6 +57,8 @@ struct Scene {
 
   std::string output_dir;
   long frame_interval = 0; ///< steps between frames; 0 writes the first and last only
+  long checkpoint_interval = 0; ///< steps between checkpoints; 0: at the end (and on a stop) only
+  std::string restart_file;     ///< continue from this checkpoint
   bool write_frames = true;
   int threads = 0; ///< 0: OpenMP's default
   bool quiet = false;

@@ -32,6 +32,10 @@ public:
 
   const std::vector<int>& neighbours(std::size_t i) const { return lists_[i]; }
 
+  /// All lists, and setting them (a restart takes them from a checkpoint, for bitwise continuation).
+  const std::vector<std::vector<int>>& lists() const { return lists_; }
+  void set_lists(std::vector<std::vector<int>> lists) { lists_ = std::move(lists); }
+
   /// Total number of (ordered) pairs found in the last build.
   std::size_t pair_count() const;
 

@@ -522,6 +522,46 @@ Totals<dim> ParticleSystem<dim>::totals() const {
   return t;
 }
 
+template <int dim>
+Snapshot<dim> ParticleSystem<dim>::snapshot() const {
+  Snapshot<dim> s;
+  s.particles = p_;
+  s.particles.resize(p_.n_real);
+  s.rates = r_;
+  s.steps = steps_;
+  s.x_at_build = x_at_build_;
+  s.list_radius = list_radius_;
+  s.search_radius = search_radius_;
+  s.ghost_source = ghost_source_;
+  s.lists = search_.lists();
+  s.h_lo = h_lo_;
+  s.h_hi = h_hi_;
+  return s;
+}
+
+template <int dim>
+void ParticleSystem<dim>::restore(const Snapshot<dim>& s) {
+  if (s.particles.n_real != p_.n_real || s.particles.size() != p_.n_real)
+    throw std::invalid_argument("restart: the checkpoint has " + std::to_string(s.particles.size()) +
+                                " particles, the scene " + std::to_string(p_.n_real));
+  if (opt_.asph != !s.particles.H.empty())
+    throw std::invalid_argument("restart: the checkpoint and the scene differ in SPH / ASPH");
+  p_ = s.particles;
+  r_ = s.rates;
+  steps_ = s.steps;
+  x_at_build_ = s.x_at_build;
+  list_radius_ = s.list_radius;
+  search_radius_ = s.search_radius;
+  ghost_source_ = s.ghost_source;
+  search_.set_lists(s.lists);
+  if (opt_.asph) {
+    if (s.h_lo.size() != p_.n_real || s.h_hi.size() != p_.n_real)
+      throw std::invalid_argument("restart: the checkpoint lacks the ASPH eigenvalue ranges");
+    h_lo_ = s.h_lo;
+    h_hi_ = s.h_hi;
+  }
+}
+
 template class ParticleSystem<1>;
 template class ParticleSystem<2>;
 template class ParticleSystem<3>;

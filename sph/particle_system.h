@@ -94,6 +94,20 @@ private:
   long particle_;
 };
 
+/// Everything a step depends on, so that a restart continues bitwise (see io/checkpoint.h).
+template <int dim>
+struct Snapshot {
+  Particles<dim> particles; ///< the real particles
+  Rates<dim> rates;         ///< rates of the current state (the leapfrog's first kick uses them)
+  long steps = 0;
+  std::vector<Vec<dim>> x_at_build;
+  std::vector<double> list_radius;
+  double search_radius = 0;
+  std::vector<std::array<int, 2>> ghost_source;
+  std::vector<std::vector<int>> lists;
+  std::vector<double> h_lo, h_hi; ///< ASPH: eigenvalue range of H, as the limits last left it
+};
+
 template <int dim>
 class ParticleSystem {
 public:
@@ -113,6 +127,10 @@ public:
   void check_finite() const;
 
   Totals<dim> totals() const;
+
+  Snapshot<dim> snapshot() const;
+  /// Continue from a snapshot of a system built from the same scene.
+  void restore(const Snapshot<dim>& snap);
 
   const Particles<dim>& particles() const { return p_; }
   const Rates<dim>& rates() const { return r_; }

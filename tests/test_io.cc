@@ -4,6 +4,7 @@
  *        run's independence of the thread count.
  */
 #include "apps/simulation.h"
+#include "io/checkpoint.h"
 #include "io/parameters.h"
 
 #include <gtest/gtest.h>
@@ -146,4 +147,78 @@ TEST(Threads, RunIsBitwiseIdenticalForOneAndTwoThreads) {
   double eps_max = 0;
   for (std::size_t i = 0; i < n; ++i) eps_max = std::max(eps_max, a.eps_p[i]);
   EXPECT_GT(eps_max, 0.01);
+}
+
+namespace {
+
+/// The final particles of the Taylor scene `variant` after `steps` steps, optionally from a restart.
+sph::Particles<2> run_steps(const std::string& variant, long steps, const std::string& dir,
+                            const std::string& restart = "") {
+  auto scene = io::read_scene(std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_plate/" + variant + ".prm",
+                              {"Time/End time=1"});
+  scene.max_steps = steps;
+  scene.write_frames = false;
+  scene.quiet = true;
+  scene.threads = 2;
+  scene.output_dir = dir;
+  scene.restart_file = restart;
+  app::Simulation<2> sim(scene);
+  sim.run();
+  return sim.system().particles();
+}
+
+void expect_bitwise_equal(const sph::Particles<2>& a, const sph::Particles<2>& b) {
+  ASSERT_EQ(a.n_real, b.n_real);
+  const std::size_t n = a.n_real;
+  EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), n * sizeof(a.x[0])), 0);
+  EXPECT_EQ(std::memcmp(a.v.data(), b.v.data(), n * sizeof(a.v[0])), 0);
+  EXPECT_EQ(std::memcmp(a.rho.data(), b.rho.data(), n * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(a.e.data(), b.e.data(), n * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(a.s.data(), b.s.data(), n * sizeof(a.s[0])), 0);
+  EXPECT_EQ(std::memcmp(a.eps_p.data(), b.eps_p.data(), n * sizeof(double)), 0);
+  ASSERT_EQ(a.H.size(), b.H.size());
+  if (!a.H.empty()) {
+    EXPECT_EQ(std::memcmp(a.H.data(), b.H.data(), n * sizeof(a.H[0])), 0);
+  }
+}
+
+} // namespace
+
+TEST(Checkpoint, RestartContinuesBitwiseSphAndAsph) {
+  for (const std::string variant : {"sph", "asph"}) {
+    const fs::path dir = fs::temp_directory_path() / ("impact_restart_" + variant);
+    fs::remove_all(dir);
+    const auto straight = run_steps(variant, 400, (dir / "straight").string());
+    run_steps(variant, 200, (dir / "first").string());
+    const auto resumed = run_steps(variant, 400, (dir / "second").string(),
+                                   (dir / "first" / "checkpoint.h5").string());
+    SCOPED_TRACE(variant);
+    expect_bitwise_equal(straight, resumed);
+  }
+}
+
+TEST(Checkpoint, TruncatedOrForeignFilesGetAClearError) {
+  const fs::path dir = fs::temp_directory_path() / "impact_restart_bad";
+  fs::remove_all(dir);
+  run_steps("sph", 5, (dir / "ok").string());
+  const std::string good = (dir / "ok" / "checkpoint.h5").string();
+  // truncated to half
+  std::string bytes = read(good);
+  const std::string half = (dir / "half.h5").string();
+  std::ofstream(half, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  // not HDF5 at all
+  const std::string junk = (dir / "junk.h5").string();
+  std::ofstream(junk, std::ios::binary) << "this is not a checkpoint";
+  for (const auto& f : {half, junk, (dir / "missing.h5").string()}) {
+    try {
+      io::read_checkpoint<2>(f);
+      ADD_FAILURE() << f << " was read";
+    } catch (const io::CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what();
+    }
+  }
+  // a checkpoint of another scene, or of the other method, is refused at restart
+  EXPECT_THROW(run_steps("asph", 10, (dir / "other").string(), good), io::CheckpointError);
+  EXPECT_EQ(io::read_checkpoint<2>(good).step, 5);
+  EXPECT_THROW(io::read_checkpoint<3>(good), io::CheckpointError);
 }

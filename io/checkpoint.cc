@@ -1,0 +1,300 @@
+/**
+ * @file io/checkpoint.cc
+ * @brief HDF5 checkpoints (see checkpoint.h), with HDF5's C API.
+ */
+#include "io/checkpoint.h"
+
+#include <hdf5.h>
+
+#include <filesystem>
+#include <type_traits>
+#include <vector>
+
+namespace io {
+
+namespace {
+
+constexpr const char* format_name = "impact-checkpoint-1";
+
+/// Closes an HDF5 handle at the end of its scope.
+class Handle {
+public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  operator hid_t() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+
+private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+template <class T>
+hid_t native() {
+  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, int>) return H5T_NATIVE_INT;
+  else return H5T_NATIVE_LONG;
+}
+
+/// The scalar type and the number of scalars in one element of a std::vector<E>.
+template <class E>
+struct Layout {
+  using Scalar = typename E::Scalar;
+  static constexpr hsize_t width = sizeof(E) / sizeof(Scalar);
+};
+template <>
+struct Layout<double> {
+  using Scalar = double;
+  static constexpr hsize_t width = 1;
+};
+template <>
+struct Layout<int> {
+  using Scalar = int;
+  static constexpr hsize_t width = 1;
+};
+template <>
+struct Layout<long> {
+  using Scalar = long;
+  static constexpr hsize_t width = 1;
+};
+template <>
+struct Layout<std::array<int, 2>> {
+  using Scalar = int;
+  static constexpr hsize_t width = 2;
+};
+
+class Writer {
+public:
+  explicit Writer(hid_t file) : file_(file) {}
+
+  template <class E>
+  void data(const std::string& name, const std::vector<E>& v) {
+    using L = Layout<E>;
+    const hsize_t dims[2] = {hsize_t(v.size()), L::width};
+    Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
+    Handle plist(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+    H5Pset_create_intermediate_group(plist, 1);
+    Handle set(H5Dcreate2(file_, name.c_str(), native<typename L::Scalar>(), space, plist, H5P_DEFAULT,
+                          H5P_DEFAULT),
+               H5Dclose);
+    if (!set.valid() || (!v.empty() && H5Dwrite(set, native<typename L::Scalar>(), H5S_ALL, H5S_ALL,
+                                                H5P_DEFAULT, v.data()) < 0))
+      throw CheckpointError("cannot write dataset " + name);
+  }
+
+  void attribute(const std::string& name, const std::string& value) {
+    Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type, value.size() + 1);
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle attr(H5Acreate2(file_, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    H5Awrite(attr, type, value.c_str());
+  }
+
+  template <class T>
+  void attribute(const std::string& name, T value) {
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle attr(H5Acreate2(file_, name.c_str(), native<T>(), space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    H5Awrite(attr, native<T>(), &value);
+  }
+
+private:
+  hid_t file_;
+};
+
+class Reader {
+public:
+  Reader(hid_t file, std::string path) : file_(file), path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw CheckpointError(path_ + ": " + what);
+  }
+
+  template <class E>
+  std::vector<E> data(const std::string& name, long expected_rows = -1) {
+    using L = Layout<E>;
+    if (H5Lexists(file_, name.substr(0, name.find('/')).c_str(), H5P_DEFAULT) <= 0 ||
+        H5Lexists(file_, name.c_str(), H5P_DEFAULT) <= 0)
+      fail("no dataset " + name);
+    Handle set(H5Dopen2(file_, name.c_str(), H5P_DEFAULT), H5Dclose);
+    Handle space(H5Dget_space(set), H5Sclose);
+    hsize_t dims[2] = {0, 0};
+    if (H5Sget_simple_extent_ndims(space) != 2) fail("dataset " + name + " is not a table");
+    H5Sget_simple_extent_dims(space, dims, nullptr);
+    if (dims[1] != L::width) fail("dataset " + name + " has the wrong number of components");
+    if (expected_rows >= 0 && dims[0] != hsize_t(expected_rows))
+      fail("dataset " + name + " has " + std::to_string(dims[0]) + " rows, expected " +
+           std::to_string(expected_rows));
+    std::vector<E> v(dims[0]);
+    if (!v.empty() && H5Dread(set, native<typename L::Scalar>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+      fail("cannot read dataset " + name + " (truncated file?)");
+    return v;
+  }
+
+  std::string text(const std::string& name) {
+    if (H5Aexists(file_, name.c_str()) <= 0) fail("no attribute " + name);
+    Handle attr(H5Aopen(file_, name.c_str(), H5P_DEFAULT), H5Aclose);
+    Handle type(H5Aget_type(attr), H5Tclose);
+    if (H5Tget_class(type) != H5T_STRING) fail("attribute " + name + " is not text");
+    std::string value(H5Tget_size(type), '\0');
+    H5Aread(attr, type, value.data());
+    return value.c_str();
+  }
+
+  template <class T>
+  T number(const std::string& name) {
+    if (H5Aexists(file_, name.c_str()) <= 0) fail("no attribute " + name);
+    Handle attr(H5Aopen(file_, name.c_str(), H5P_DEFAULT), H5Aclose);
+    T value{};
+    if (H5Aread(attr, native<T>(), &value) < 0) fail("cannot read attribute " + name);
+    return value;
+  }
+
+private:
+  hid_t file_;
+  std::string path_;
+};
+
+} // namespace
+
+template <int dim>
+void write_checkpoint(const std::string& path, const Checkpoint<dim>& c) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const std::string tmp = path + ".tmp";
+  {
+    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!file.valid()) throw CheckpointError("cannot create " + tmp);
+    Writer w(file);
+    w.attribute("format", std::string(format_name));
+    w.attribute("scene", c.scene);
+    w.attribute("method", c.method);
+    w.attribute("dim", dim);
+    w.attribute("time_s", c.time);
+    w.attribute("step", c.step);
+    const auto& s = c.state;
+    const auto& p = s.particles;
+    w.data("particles/x", p.x);
+    w.data("particles/v", p.v);
+    w.data("particles/rho", p.rho);
+    w.data("particles/e", p.e);
+    w.data("particles/h", p.h);
+    w.data("particles/s", p.s);
+    w.data("particles/m", p.m);
+    w.data("particles/eps_p", p.eps_p);
+    w.data("particles/T", p.T);
+    w.data("particles/material", p.material);
+    w.data("particles/origin", p.origin);
+    w.data("particles/p", p.p);
+    w.data("particles/c", p.c);
+    w.data("particles/H", p.H);
+    const auto& r = s.rates;
+    w.data("rates/dv", r.dv);
+    w.data("rates/drho", r.drho);
+    w.data("rates/de", r.de);
+    w.data("rates/dh", r.dh);
+    w.data("rates/ds", r.ds);
+    w.data("rates/dH", r.dH);
+    w.data("rates/grad_v", r.grad_v);
+    w.data("rates/max_mu", r.max_mu);
+    w.data("rates/eq_rate", r.eq_rate);
+    std::vector<long> offsets{0};
+    std::vector<int> indices;
+    for (const auto& l : s.lists) {
+      indices.insert(indices.end(), l.begin(), l.end());
+      offsets.push_back(long(indices.size()));
+    }
+    w.data("lists/offsets", offsets);
+    w.data("lists/indices", indices);
+    w.data("lists/x_at_build", s.x_at_build);
+    w.data("lists/list_radius", s.list_radius);
+    w.data("lists/ghost_source", s.ghost_source);
+    w.data("lists/h_lo", s.h_lo);
+    w.data("lists/h_hi", s.h_hi);
+    w.attribute("search_radius", s.search_radius);
+    w.attribute("internal_steps", s.steps);
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw CheckpointError("cannot flush " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+template <int dim>
+Checkpoint<dim> read_checkpoint(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (!std::filesystem::is_regular_file(path)) throw CheckpointError(path + ": no such checkpoint file");
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw CheckpointError(path + ": not an HDF5 file (or truncated)");
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.valid()) throw CheckpointError(path + ": cannot open (truncated or damaged HDF5 file?)");
+  Reader rd(file, path);
+  if (rd.text("format") != format_name) rd.fail("not an impact checkpoint (format " + rd.text("format") + ")");
+  if (rd.number<int>("dim") != dim)
+    rd.fail("a " + std::to_string(rd.number<int>("dim")) + "D checkpoint, the scene is " + std::to_string(dim) + "D");
+  Checkpoint<dim> c;
+  c.scene = rd.text("scene");
+  c.method = rd.text("method");
+  c.time = rd.number<double>("time_s");
+  c.step = rd.number<long>("step");
+  auto& s = c.state;
+  auto& p = s.particles;
+  p.x = rd.data<sph::Vec<dim>>("particles/x");
+  const long n = long(p.x.size());
+  p.v = rd.data<sph::Vec<dim>>("particles/v", n);
+  p.rho = rd.data<double>("particles/rho", n);
+  p.e = rd.data<double>("particles/e", n);
+  p.h = rd.data<double>("particles/h", n);
+  p.s = rd.data<sph::Mat3>("particles/s", n);
+  p.m = rd.data<double>("particles/m", n);
+  p.eps_p = rd.data<double>("particles/eps_p", n);
+  p.T = rd.data<double>("particles/T", n);
+  p.material = rd.data<int>("particles/material", n);
+  p.origin = rd.data<int>("particles/origin", n);
+  p.p = rd.data<double>("particles/p", n);
+  p.c = rd.data<double>("particles/c", n);
+  p.H = rd.data<sph::MatD<dim>>("particles/H");
+  if (!p.H.empty() && long(p.H.size()) != n) rd.fail("particles/H has the wrong length");
+  p.n_real = std::size_t(n);
+  auto& r = s.rates;
+  r.dv = rd.data<sph::Vec<dim>>("rates/dv", n);
+  r.drho = rd.data<double>("rates/drho", n);
+  r.de = rd.data<double>("rates/de", n);
+  r.dh = rd.data<double>("rates/dh", n);
+  r.ds = rd.data<sph::Mat3>("rates/ds", n);
+  r.dH = rd.data<sph::MatD<dim>>("rates/dH", p.H.empty() ? 0 : n);
+  r.grad_v = rd.data<sph::Mat3>("rates/grad_v", n);
+  r.max_mu = rd.data<double>("rates/max_mu", n);
+  r.eq_rate = rd.data<double>("rates/eq_rate", n);
+  const auto offsets = rd.data<long>("lists/offsets");
+  const auto indices = rd.data<int>("lists/indices");
+  if (offsets.empty() || offsets.back() != long(indices.size())) rd.fail("inconsistent neighbour lists");
+  s.lists.resize(offsets.size() - 1);
+  for (std::size_t i = 0; i + 1 < offsets.size(); ++i) {
+    if (offsets[i] > offsets[i + 1] || offsets[i] < 0) rd.fail("inconsistent neighbour lists");
+    s.lists[i].assign(indices.begin() + offsets[i], indices.begin() + offsets[i + 1]);
+  }
+  s.x_at_build = rd.data<sph::Vec<dim>>("lists/x_at_build");
+  s.list_radius = rd.data<double>("lists/list_radius");
+  s.ghost_source = rd.data<std::array<int, 2>>("lists/ghost_source");
+  s.h_lo = rd.data<double>("lists/h_lo");
+  s.h_hi = rd.data<double>("lists/h_hi");
+  s.search_radius = rd.number<double>("search_radius");
+  s.steps = rd.number<long>("internal_steps");
+  // indices must point at real particles or ghosts
+  const long n_all = n + long(s.ghost_source.size());
+  for (int j : indices)
+    if (j < 0 || j >= n_all) rd.fail("a neighbour index out of range");
+  for (const auto& g : s.ghost_source)
+    if (g[0] < 0 || g[0] >= n) rd.fail("a ghost source out of range");
+  return c;
+}
+
+template void write_checkpoint<1>(const std::string&, const Checkpoint<1>&);
+template void write_checkpoint<2>(const std::string&, const Checkpoint<2>&);
+template void write_checkpoint<3>(const std::string&, const Checkpoint<3>&);
+template Checkpoint<1> read_checkpoint<1>(const std::string&);
+template Checkpoint<2> read_checkpoint<2>(const std::string&);
+template Checkpoint<3> read_checkpoint<3>(const std::string&);
+
+} // namespace io

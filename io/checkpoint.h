@@ -1,0 +1,40 @@
+/**
+ * @file io/checkpoint.h
+ * @brief HDF5 checkpoints of a particle run: the full state a step depends on (particles, rates,
+ *        neighbour lists, ghost set, counters), the time and the step, so that a restart continues
+ *        bitwise. Written atomically (temporary name, then rename).
+ *
+ * Layout: attributes `format` ("impact-checkpoint-1"), `scene`, `method`, `dim`, `time_s`, `step`;
+ * groups `particles/`, `rates/`, `lists/` of plain datasets (n x components, row-major).
+ */
+#pragma once
+
+#include "sph/particle_system.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace io {
+
+/// A checkpoint that is missing, truncated, of another format, scene or dimension.
+class CheckpointError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+template <int dim>
+struct Checkpoint {
+  std::string scene, method;
+  double time = 0;
+  long step = 0;
+  sph::Snapshot<dim> state;
+};
+
+template <int dim>
+void write_checkpoint(const std::string& path, const Checkpoint<dim>& c);
+
+/// Reads `path`; throws CheckpointError naming the file and what is wrong.
+template <int dim>
+Checkpoint<dim> read_checkpoint(const std::string& path);
+
+} // namespace io
