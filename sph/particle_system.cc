@@ -122,11 +122,13 @@ template <int dim>
 void ParticleSystem<dim>::update_inverse_tensors() {
   const long n = long(p_.size());
   G_.resize(std::size_t(n));
+  G2_.resize(std::size_t(n));
   det_g_.resize(std::size_t(n));
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
     G_[i] = p_.H[i].inverse();
     det_g_[i] = std::abs(G_[i].determinant());
+    G2_[i] = G_[i] * G_[i];
   }
 }
 
@@ -265,7 +267,7 @@ void ParticleSystem<dim>::compute_rates() {
   }
   if (opt_.asph) {
     update_inverse_tensors();
-    const TensorSmoothing<dim> sm{G_.data(), det_g_.data()};
+    const TensorSmoothing<dim> sm{G_.data(), det_g_.data(), G2_.data()};
     art ? pair_loop<TensorSmoothing<dim>, true>(sm) : pair_loop<TensorSmoothing<dim>, false>(sm);
   } else {
     const ScalarSmoothing<dim> sm{p_.h.data()};

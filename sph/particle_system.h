@@ -193,6 +193,7 @@ private:
   StageTimes times_;
   std::vector<MatD<dim>> G_;      ///< ASPH: H^-1, real and ghost
   std::vector<double> det_g_;     ///< ASPH: |det G|
+  std::vector<MatD<dim>> G2_;     ///< ASPH: G G
   std::vector<double> h_lo_, h_hi_; ///< ASPH: smallest and largest eigenvalue of H (real)
   std::vector<MatD<dim>> H_half_;
 

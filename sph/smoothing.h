@@ -53,6 +53,7 @@ template <int dim>
 struct TensorSmoothing {
   const MatD<dim>* G;  ///< G = H^-1 of every particle
   const double* det_g; ///< |det G|
+  const MatD<dim>* G2; ///< G G (so that |G x|^2 = x . G2 x and G eta = G2 x)
 
   /// Gradient of particle k's own kernel W_k at x (with respect to x); eta = G_k x, q = |eta|.
   static Vec<dim> own_gradient(const MatD<dim>& g, double det, const Vec<dim>& eta, double q) {
@@ -65,14 +66,19 @@ struct TensorSmoothing {
   bool pair(int i, int j, const Vec<dim>& xij, double r2, Vec<dim>& grad, double& hij,
             double* w = nullptr) const {
     using K = CubicSpline<dim>;
-    const Vec<dim> eta_i = G[i] * xij, eta_j = G[j] * xij;
-    const double qi = eta_i.norm(), qj = eta_j.norm();
-    if (qi >= K::support && qj >= K::support) return false;
-    grad = 0.5 * (own_gradient(G[i], det_g[i], eta_i, qi) + own_gradient(G[j], det_g[j], eta_j, qj));
+    // with y = G^2 x: |eta|^2 = x . y and G eta = y, one matrix-vector product per particle
+    const Vec<dim> yi = G2[i] * xij, yj = G2[j] * xij;
+    const double qi2 = xij.dot(yi), qj2 = xij.dot(yj);
+    constexpr double s2 = K::support * K::support;
+    if (qi2 >= s2 && qj2 >= s2) return false;
+    const double qi = std::sqrt(qi2), qj = std::sqrt(qj2);
+    const double inv_qi = qi > 0 ? 1.0 / qi : 0.0, inv_qj = qj > 0 ? 1.0 / qj : 0.0;
+    const double ci = qi2 < s2 ? det_g[i] * K::df(qi) * inv_qi : 0.0;
+    const double cj = qj2 < s2 ? det_g[j] * K::df(qj) * inv_qj : 0.0;
+    grad = (0.5 * K::sigma()) * (ci * yi + cj * yj);
     if (w) *w = 0.5 * K::sigma() * (det_g[i] * K::f(qi) + det_g[j] * K::f(qj));
     // smoothing length along the pair: r / |G r| for each, averaged
-    const double r = std::sqrt(r2);
-    hij = (qi > 0 && qj > 0) ? 0.5 * (r / qi + r / qj) : 1.0 / G[i].norm();
+    hij = (qi > 0 && qj > 0) ? 0.5 * std::sqrt(r2) * (inv_qi + inv_qj) : 1.0 / G[i].norm();
     return true;
   }
 

@@ -82,8 +82,9 @@ TEST(AsphKernel, IsotropicTensorEqualsScalarKernel) {
   std::vector<double> hs = {h, h};
   std::vector<sph::MatD<2>> G = {sph::MatD<2>::Identity() / h, sph::MatD<2>::Identity() / h};
   std::vector<double> det = {1 / (h * h), 1 / (h * h)};
+  std::vector<sph::MatD<2>> G2 = {G[0] * G[0], G[1] * G[1]};
   const sph::ScalarSmoothing<2> scalar{hs.data()};
-  const sph::TensorSmoothing<2> tensor{G.data(), det.data()};
+  const sph::TensorSmoothing<2> tensor{G.data(), det.data(), G2.data()};
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-0.8, 0.8);
   for (int k = 0; k < 200; ++k) {
@@ -105,7 +106,8 @@ TEST(AsphKernel, PairGradientIsAntisymmetric) {
   std::vector<sph::MatD<2>> H = {random_spd<2>(rng, 0.3), random_spd<2>(rng, 0.3)};
   std::vector<sph::MatD<2>> G = {H[0].inverse(), H[1].inverse()};
   std::vector<double> det = {G[0].determinant(), G[1].determinant()};
-  const sph::TensorSmoothing<2> tensor{G.data(), det.data()};
+  std::vector<sph::MatD<2>> G2 = {G[0] * G[0], G[1] * G[1]};
+  const sph::TensorSmoothing<2> tensor{G.data(), det.data(), G2.data()};
   const sph::Vec<2> x(0.21, -0.13);
   sph::Vec<2> gij, gji;
   double h;
