@@ -1,2 +1,2 @@
-add_library(problems builders.cc observables.cc)
+add_library(problems builders.cc observables.cc exact/riemann.cc)
 target_link_libraries(problems PUBLIC sph)

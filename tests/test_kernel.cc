@@ -69,3 +69,25 @@ TEST(CubicSpline, SameAsThePapersForm) {
     EXPECT_NEAR(sph::CubicSpline<2>::value(q * h, h), paper, 1e-14);
   }
 }
+
+#include "problems/exact/riemann.h"
+
+TEST(ExactRiemann, SodStarStateAndWavesMatchTheReference) {
+  // REFERENCES: p* 0.30313, u* 0.92745, rho*L 0.42632, rho*R 0.26557; at t = 0.2 the rarefaction
+  // spans 0.26336-0.48595, the contact is at 0.68549 and the shock at 0.85043 (x0 = 0.5)
+  const problems::exact::RiemannSolution s({1.0, 0.0, 1.0}, {0.125, 0.0, 0.1}, 1.4);
+  EXPECT_NEAR(s.p_star(), 0.30313, 1e-5);
+  EXPECT_NEAR(s.u_star(), 0.92745, 1e-5);
+  EXPECT_NEAR(s.rho_star_left(), 0.42632, 1e-5);
+  EXPECT_NEAR(s.rho_star_right(), 0.26557, 1e-5);
+  auto at = [&](double x) { return s.sample((x - 0.5) / 0.2); };
+  EXPECT_DOUBLE_EQ(at(0.26).rho, 1.0);                  // ahead of the rarefaction head
+  EXPECT_LT(at(0.27).rho, 1.0);                         // inside the fan
+  EXPECT_NEAR(at(0.49).rho, 0.42632, 1e-5);             // behind its tail
+  EXPECT_NEAR(at(0.68).rho, 0.42632, 1e-5);             // left of the contact
+  EXPECT_NEAR(at(0.69).rho, 0.26557, 1e-5);             // right of it
+  EXPECT_NEAR(at(0.85).rho, 0.26557, 1e-5);             // behind the shock
+  EXPECT_DOUBLE_EQ(at(0.851).rho, 0.125);               // ahead of it
+  EXPECT_NEAR(at(0.6).p, 0.30313, 1e-5);
+  EXPECT_NEAR(at(0.6).u, 0.92745, 1e-5);
+}
