@@ -43,6 +43,7 @@ class IdealGas final : public EquationOfState {
 public:
   IdealGas(double gamma, double rho_ref);
   EosState evaluate(double rho, double e) const override;
+  double gamma() const { return gamma_; }
   double reference_density() const override { return rho_ref_; }
   std::string name() const override { return "ideal_gas"; }
 

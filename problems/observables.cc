@@ -5,6 +5,7 @@
 #include "problems/observables.h"
 
 #include "problems/builders.h"
+#include "problems/exact/riemann.h"
 
 #include <algorithm>
 #include <cmath>
@@ -144,8 +145,39 @@ Observables penetration(const Scene& scene, const sph::Particles<2>& p) {
           {"projectile_residual_velocity_m_per_s", proj_mass > 0 ? -proj_momentum / proj_mass : 0.0}};
 }
 
+/**
+ * sod (1D): the volume-weighted L1 errors, sum_i V_i |q_i - q_exact(x_i)|, of density, velocity and
+ * pressure against the exact Riemann solution at the scene's end time, over one unit of length
+ * centred on the initial interface (the end of body 1); bodies 1 and 2 are the left and right gas.
+ */
+Observables sod(const Scene& scene, const sph::Particles<1>& p) {
+  if (scene.bodies.size() != 2) return {};
+  const auto& bl = scene.bodies[0];
+  const auto& br = scene.bodies[1];
+  const auto* gas = dynamic_cast<const materials::IdealGas*>(scene.materials[bl.material].eos.get());
+  if (!gas) return {};
+  const double g = gas->gamma();
+  const double rl = scene.materials[bl.material].density, rr = scene.materials[br.material].density;
+  const exact::RiemannSolution exact({rl, bl.velocity[0], (g - 1) * rl * bl.internal_energy},
+                                     {rr, br.velocity[0], (g - 1) * rr * br.internal_energy}, g);
+  const double x0 = bl.lower_corner[0] + bl.size[0], t = scene.end_time;
+  double e_rho = 0, e_u = 0, e_p = 0;
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    const double x = p.x[i][0];
+    if (std::abs(x - x0) > 0.5) continue;
+    const auto q = exact.sample((x - x0) / t);
+    const double vol = p.m[i] / p.rho[i];
+    e_rho += vol * std::abs(p.rho[i] - q.rho);
+    e_u += vol * std::abs(p.v[i][0] - q.u);
+    e_p += vol * std::abs(p.p[i] - q.p);
+  }
+  return {{"l1_density", e_rho}, {"l1_velocity", e_u}, {"l1_pressure", e_p}};
+}
+
 template <int dim>
 Observables measure(const Scene& scene, const sph::Particles<dim>& particles) {
+  if constexpr (dim == 1)
+    if (scene.name == "sod") return sod(scene, particles);
   if (scene.name == "taylor_plate" || scene.name == "taylor_bar_3d")
     return taylor_shape<dim>(scene, particles);
   if constexpr (dim == 2)

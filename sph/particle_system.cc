@@ -342,7 +342,7 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
         max_mu = std::max(max_mu, -mu);
       }
 
-      drho += mj * v_dot_grad;
+      drho += (opt_.normalised_continuity ? rhoi * vol_[j] : mj) * v_dot_grad;
       L -= vol_[j] * vij * gradW.transpose();
       const Vec<dim> sig_i_grad = sig[i] * gradW;
       dv += mj * (sig_i_grad + sig[j] * gradW - pi_ij * gradW);

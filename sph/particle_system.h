@@ -37,6 +37,9 @@ struct SphOptions {
   bool variable_h = true;  ///< evolve h by Eq. (11)
   double cfl = 0.3;        ///< Courant number of the time step
   double neighbour_skin = 0.1; ///< Verlet skin of the neighbour lists, fraction of the support
+  /// Continuity as drho_i/dt = rho_i sum_j (m_j / rho_j) v_ij . grad W_ij instead of
+  /// sum_j m_j v_ij . grad W_ij: the same for uniform density, better across density jumps.
+  bool normalised_continuity = false;
   bool asph = false;          ///< tensor smoothing H (ASPH) instead of scalar h
   int g_smoothing_interval = 2; ///< ASPH: smooth the G field every this many steps (0: never)
   bool ideal_h = false;       ///< ASPH: blend H towards the neighbours' "ideal H" every step

@@ -12,6 +12,12 @@ target_link_libraries(io_tests PRIVATE simulation GTest::gtest_main)
 target_compile_definitions(io_tests PRIVATE IMPACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(io_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# verification against exact solutions
+add_executable(verification_tests test_verification.cc)
+target_link_libraries(verification_tests PRIVATE simulation GTest::gtest_main)
+target_compile_definitions(verification_tests PRIVATE IMPACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(verification_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
+
 # `impact` itself: bad input exits with code 2 and names what is wrong; a bad run exits with 3
 add_test(NAME cli_checks
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.sh $<TARGET_FILE:impact>
