@@ -39,6 +39,21 @@ std::string variant_file(const std::string& from, const std::string& to, const s
   return path;
 }
 
+void expect_bitwise_equal(const sph::Particles<2>& a, const sph::Particles<2>& b) {
+  ASSERT_EQ(a.n_real, b.n_real);
+  const std::size_t n = a.n_real;
+  EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), n * sizeof(a.x[0])), 0);
+  EXPECT_EQ(std::memcmp(a.v.data(), b.v.data(), n * sizeof(a.v[0])), 0);
+  EXPECT_EQ(std::memcmp(a.rho.data(), b.rho.data(), n * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(a.e.data(), b.e.data(), n * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(a.s.data(), b.s.data(), n * sizeof(a.s[0])), 0);
+  EXPECT_EQ(std::memcmp(a.eps_p.data(), b.eps_p.data(), n * sizeof(double)), 0);
+  ASSERT_EQ(a.H.size(), b.H.size());
+  if (!a.H.empty()) {
+    EXPECT_EQ(std::memcmp(a.H.data(), b.H.data(), n * sizeof(a.H[0])), 0);
+  }
+}
+
 /// The ParameterError message of reading `file`, or "" if it reads.
 std::string error_of(const std::string& file, const std::vector<std::string>& overrides = {}) {
   try {
@@ -133,19 +148,10 @@ TEST(Threads, RunIsBitwiseIdenticalForOneAndTwoThreads) {
     finals.push_back(sim.system().particles());
   }
   const auto& a = finals[0];
-  const auto& b = finals[1];
-  ASSERT_EQ(a.n_real, b.n_real);
-  const std::size_t n = a.n_real;
-  EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), n * sizeof(a.x[0])), 0);
-  EXPECT_EQ(std::memcmp(a.v.data(), b.v.data(), n * sizeof(a.v[0])), 0);
-  EXPECT_EQ(std::memcmp(a.rho.data(), b.rho.data(), n * sizeof(double)), 0);
-  EXPECT_EQ(std::memcmp(a.e.data(), b.e.data(), n * sizeof(double)), 0);
-  EXPECT_EQ(std::memcmp(a.h.data(), b.h.data(), n * sizeof(double)), 0);
-  EXPECT_EQ(std::memcmp(a.eps_p.data(), b.eps_p.data(), n * sizeof(double)), 0);
-  EXPECT_EQ(std::memcmp(a.s.data(), b.s.data(), n * sizeof(a.s[0])), 0);
+  expect_bitwise_equal(a, finals[1]);
   // and the run did something: the plate is deforming plastically
   double eps_max = 0;
-  for (std::size_t i = 0; i < n; ++i) eps_max = std::max(eps_max, a.eps_p[i]);
+  for (std::size_t i = 0; i < a.n_real; ++i) eps_max = std::max(eps_max, a.eps_p[i]);
   EXPECT_GT(eps_max, 0.01);
 }
 
@@ -165,21 +171,6 @@ sph::Particles<2> run_steps(const std::string& variant, long steps, const std::s
   app::Simulation<2> sim(scene);
   sim.run();
   return sim.system().particles();
-}
-
-void expect_bitwise_equal(const sph::Particles<2>& a, const sph::Particles<2>& b) {
-  ASSERT_EQ(a.n_real, b.n_real);
-  const std::size_t n = a.n_real;
-  EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), n * sizeof(a.x[0])), 0);
-  EXPECT_EQ(std::memcmp(a.v.data(), b.v.data(), n * sizeof(a.v[0])), 0);
-  EXPECT_EQ(std::memcmp(a.rho.data(), b.rho.data(), n * sizeof(double)), 0);
-  EXPECT_EQ(std::memcmp(a.e.data(), b.e.data(), n * sizeof(double)), 0);
-  EXPECT_EQ(std::memcmp(a.s.data(), b.s.data(), n * sizeof(a.s[0])), 0);
-  EXPECT_EQ(std::memcmp(a.eps_p.data(), b.eps_p.data(), n * sizeof(double)), 0);
-  ASSERT_EQ(a.H.size(), b.H.size());
-  if (!a.H.empty()) {
-    EXPECT_EQ(std::memcmp(a.H.data(), b.H.data(), n * sizeof(a.H[0])), 0);
-  }
 }
 
 } // namespace
