@@ -148,6 +148,8 @@ void declare_all(ParameterHandler& ph, const Counts& n) {
   ph.declare_entry("Viscosity alpha", "1", Patterns::Double(0, 10));
   ph.declare_entry("Viscosity beta", "1", Patterns::Double(0, 10));
   ph.declare_entry("Variable smoothing length", "true", Patterns::Bool(), "SPH: evolve h by Eq. (11)");
+  ph.declare_entry("Density", "continuity", Patterns::Selection("continuity|summation"),
+                   "continuity: integrate drho/dt; summation: rho_i = sum_j m_j W_ij (gases)");
   ph.declare_entry("Continuity", "standard", Patterns::Selection("standard|normalised"),
                    "standard: drho_i/dt = sum_j m_j v_ij.gradW (Eq. 19); normalised: rho_i sum_j V_j v_ij.gradW");
   ph.declare_entry("G smoothing interval", "2", Patterns::Integer(0),
@@ -442,6 +444,7 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   sc.sph.beta = ph.get_double("Viscosity beta");
   sc.sph.variable_h = ph.get_bool("Variable smoothing length");
   sc.sph.normalised_continuity = ph.get("Continuity") == "normalised";
+  sc.sph.summation_density = ph.get("Density") == "summation";
   sc.sph.g_smoothing_interval = int(ph.get_integer("G smoothing interval"));
   sc.sph.ideal_h = ph.get("H update") == "ideal";
   sc.sph.artificial_stress = ph.get_double("Artificial stress");

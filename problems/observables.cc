@@ -174,8 +174,39 @@ Observables sod(const Scene& scene, const sph::Particles<1>& p) {
   return {{"l1_density", e_rho}, {"l1_velocity", e_u}, {"l1_pressure", e_p}};
 }
 
+/**
+ * noh (1D): two cold ideal-gas streams of density rho0 meeting at the end of body 1 with speeds
+ * +-u0 (Noh 1987). Exact: a shock leaves the centre at (gamma - 1) u0 / 2; behind it the gas rests
+ * at rho0 (gamma + 1)/(gamma - 1), p = rho0 u0^2 (gamma + 1)/2; ahead of it the inflow (rho0, -+u0, 0).
+ * L1 errors as for Sod, over |x - x0| < 0.5.
+ */
+Observables noh(const Scene& scene, const sph::Particles<1>& p) {
+  if (scene.bodies.size() != 2) return {};
+  const auto& bl = scene.bodies[0];
+  const auto* gas = dynamic_cast<const materials::IdealGas*>(scene.materials[bl.material].eos.get());
+  if (!gas) return {};
+  const double g = gas->gamma(), rho0 = scene.materials[bl.material].density, u0 = bl.velocity[0];
+  const double x0 = bl.lower_corner[0] + bl.size[0], t = scene.end_time;
+  const double shock = 0.5 * (g - 1.0) * u0 * t;
+  const double rho_s = rho0 * (g + 1.0) / (g - 1.0), p_s = 0.5 * (g + 1.0) * rho0 * u0 * u0;
+  double e_rho = 0, e_u = 0, e_p = 0;
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    const double d = p.x[i][0] - x0;
+    if (std::abs(d) > 0.5) continue;
+    const bool inside = std::abs(d) < shock;
+    const double rho_x = inside ? rho_s : rho0, u_x = inside ? 0.0 : (d < 0 ? u0 : -u0);
+    const double vol = p.m[i] / p.rho[i];
+    e_rho += vol * std::abs(p.rho[i] - rho_x);
+    e_u += vol * std::abs(p.v[i][0] - u_x);
+    e_p += vol * std::abs(p.p[i] - (inside ? p_s : 0.0));
+  }
+  return {{"l1_density", e_rho}, {"l1_velocity", e_u}, {"l1_pressure", e_p}};
+}
+
 template <int dim>
 Observables measure(const Scene& scene, const sph::Particles<dim>& particles) {
+  if constexpr (dim == 1)
+    if (scene.name == "noh") return noh(scene, particles);
   if constexpr (dim == 1)
     if (scene.name == "sod") return sod(scene, particles);
   if (scene.name == "taylor_plate" || scene.name == "taylor_bar_3d")

@@ -222,10 +222,8 @@ void ParticleSystem<dim>::make_ghosts(bool rebuild, double reach) {
 }
 
 template <int dim>
-void ParticleSystem<dim>::compute_rates() {
+void ParticleSystem<dim>::update_neighbours() {
   using Kernel = CubicSpline<dim>;
-  evaluate_eos();
-
   // Verlet lists: the candidate lists (and the ghost set) are built with a skin and kept until a
   // particle could have crossed it; the exact support test is in the pair loop below.
   auto neighbours_start = std::chrono::steady_clock::now();
@@ -246,6 +244,47 @@ void ParticleSystem<dim>::compute_rates() {
     x_at_build_.assign(p_.x.begin(), p_.x.begin() + long(p_.n_real));
     ++list_builds_;
   }
+  times_.neighbours +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - neighbours_start).count();
+}
+
+template <int dim>
+template <class Smoothing>
+void ParticleSystem<dim>::sum_density(const Smoothing& smoothing) {
+  const long n = long(p_.n_real);
+  std::vector<double> rho(p_.n_real);
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    Vec<dim> grad;
+    double hij, w = 0;
+    smoothing.pair(int(i), int(i), Vec<dim>::Zero(), 0.0, grad, hij, &w);
+    double sum = p_.m[i] * w;
+    for (const int j : search_.neighbours(i)) {
+      const Vec<dim> xij = p_.x[i] - p_.x[j];
+      if (smoothing.pair(int(i), j, xij, xij.squaredNorm(), grad, hij, &w)) sum += p_.m[j] * w;
+    }
+    rho[i] = sum;
+  }
+  for (long i = 0; i < n; ++i) p_.rho[i] = rho[i];
+}
+
+template <int dim>
+void ParticleSystem<dim>::compute_rates() {
+  if (opt_.summation_density) {
+    // the density follows from the positions: neighbours first, then density, then the EOS
+    update_neighbours();
+    if (opt_.asph) {
+      update_inverse_tensors();
+      sum_density(TensorSmoothing<dim>{G_.data(), det_g_.data(), G2_.data()});
+    } else {
+      sum_density(ScalarSmoothing<dim>{p_.h.data()});
+    }
+    evaluate_eos();
+    make_ghosts(false, search_radius_); // the ghosts take their sources' new density and pressure
+  } else {
+    evaluate_eos();
+    update_neighbours();
+  }
   const std::size_t n_all = p_.size();
 
   // ghosts: their stress factors from their (mirrored) state
@@ -256,8 +295,6 @@ void ParticleSystem<dim>::compute_rates() {
     vol_[i] = p_.m[i] / p_.rho[i];
   }
 
-  times_.neighbours +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - neighbours_start).count();
   ScopedTimer timer(times_.pairs);
   const bool art = opt_.artificial_stress > 0;
   if (art) {
@@ -449,7 +486,7 @@ void ParticleSystem<dim>::advance(double dt) {
   for (long li = 0; li < long(n); ++li) {
     const std::size_t i = std::size_t(li);
     p_.v[i] = v_half_[i] + hdt * r_.dv[i];
-    p_.rho[i] = rho_half_[i] + hdt * r_.drho[i];
+    if (!opt_.summation_density) p_.rho[i] = rho_half_[i] + hdt * r_.drho[i];
     p_.e[i] = e_half_[i] + hdt * r_.de[i];
     p_.h[i] = h_half_[i] + hdt * r_.dh[i];
     p_.s[i] = s_half_[i] + hdt * r_.ds[i];

@@ -40,6 +40,9 @@ struct SphOptions {
   /// Continuity as drho_i/dt = rho_i sum_j (m_j / rho_j) v_ij . grad W_ij instead of
   /// sum_j m_j v_ij . grad W_ij: the same for uniform density, better across density jumps.
   bool normalised_continuity = false;
+  /// Density by summation, rho_i = sum_j m_j W_ij (self included), instead of the continuity
+  /// equation: ties the density to the particle positions (gas shocks); free surfaces lose density.
+  bool summation_density = false;
   bool asph = false;          ///< tensor smoothing H (ASPH) instead of scalar h
   int g_smoothing_interval = 2; ///< ASPH: smooth the G field every this many steps (0: never)
   bool ideal_h = false;       ///< ASPH: blend H towards the neighbours' "ideal H" every step
@@ -157,6 +160,10 @@ private:
   /// True while no pair can have come within the kernel support without being in the lists.
   bool lists_valid() const;
   void compute_rates();
+  /// Neighbour lists and ghosts for the current positions (rebuilt only when the skin is used up).
+  void update_neighbours();
+  template <class Smoothing>
+  void sum_density(const Smoothing& smoothing);
   template <class Smoothing, bool artificial_stress>
   void pair_loop(const Smoothing& smoothing);
   /// Artificial stress R = -eps sum_{sigma_a > 0} sigma_a / rho^2 n_a n_a^T of particle i.
