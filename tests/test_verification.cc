@@ -80,16 +80,7 @@ TEST(Sod, SphConvergesAtFirstOrder) {
     EXPECT_LT(u[k], u[k - 1]);
     EXPECT_LT(p[k], p[k - 1]);
   }
-  // least-squares slope of log error against log N
-  auto order = [&](const std::vector<double>& e) {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    const double m = double(e.size());
-    for (std::size_t k = 0; k < e.size(); ++k) {
-      const double x = std::log(n_left[k]), y = std::log(e[k]);
-      sx += x, sy += y, sxx += x * x, sxy += x * y;
-    }
-    return -(m * sxy - sx * sy) / (m * sxx - sx * sx);
-  };
+  auto order = [&](const std::vector<double>& e) { return observed_order(n_left, e); };
   std::printf("observed L1 orders: density %.2f, velocity %.2f, pressure %.2f\n", order(rho), order(u),
               order(p));
   EXPECT_GT(order(rho), 0.7); // about 1 is the best a shock allows
