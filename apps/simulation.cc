@@ -130,7 +130,7 @@ void Simulation<dim>::run() {
     system_->check_finite();
     while (t < scene_.end_time * (1 - 1e-12) && step < scene_.max_steps) {
       vote = system_->stable_time_step();
-      if (step == 0) dt_first = vote.dt;
+      if (dt_first == 0) dt_first = vote.dt; // the first step of this run (also after a restart)
       const double floor = std::max(scene_.min_dt, scene_.min_dt_fraction * dt_first);
       if (!(vote.dt >= floor)) {
         std::ostringstream msg;

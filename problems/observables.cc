@@ -145,6 +145,23 @@ Observables penetration(const Scene& scene, const sph::Particles<2>& p) {
           {"projectile_residual_velocity_m_per_s", proj_mass > 0 ? -proj_momentum / proj_mass : 0.0}};
 }
 
+/// Volume-weighted L1 errors, sum_i V_i |q_i - q_exact(x_i - x0)|, of density, velocity and
+/// pressure over the particles within half a unit of x0 (the 1D verification problems).
+template <class Exact>
+Observables l1_errors(const sph::Particles<1>& p, double x0, const Exact& exact) {
+  double e_rho = 0, e_u = 0, e_p = 0;
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    const double d = p.x[i][0] - x0;
+    if (std::abs(d) > 0.5) continue;
+    const exact::GasState q = exact(d);
+    const double vol = p.m[i] / p.rho[i];
+    e_rho += vol * std::abs(p.rho[i] - q.rho);
+    e_u += vol * std::abs(p.v[i][0] - q.u);
+    e_p += vol * std::abs(p.p[i] - q.p);
+  }
+  return {{"l1_density", e_rho}, {"l1_velocity", e_u}, {"l1_pressure", e_p}};
+}
+
 /**
  * sod (1D): the volume-weighted L1 errors, sum_i V_i |q_i - q_exact(x_i)|, of density, velocity and
  * pressure against the exact Riemann solution at the scene's end time, over one unit of length
@@ -161,17 +178,7 @@ Observables sod(const Scene& scene, const sph::Particles<1>& p) {
   const exact::RiemannSolution exact({rl, bl.velocity[0], (g - 1) * rl * bl.internal_energy},
                                      {rr, br.velocity[0], (g - 1) * rr * br.internal_energy}, g);
   const double x0 = bl.lower_corner[0] + bl.size[0], t = scene.end_time;
-  double e_rho = 0, e_u = 0, e_p = 0;
-  for (std::size_t i = 0; i < p.n_real; ++i) {
-    const double x = p.x[i][0];
-    if (std::abs(x - x0) > 0.5) continue;
-    const auto q = exact.sample((x - x0) / t);
-    const double vol = p.m[i] / p.rho[i];
-    e_rho += vol * std::abs(p.rho[i] - q.rho);
-    e_u += vol * std::abs(p.v[i][0] - q.u);
-    e_p += vol * std::abs(p.p[i] - q.p);
-  }
-  return {{"l1_density", e_rho}, {"l1_velocity", e_u}, {"l1_pressure", e_p}};
+  return l1_errors(p, x0, [&](double d) { return exact.sample(d / t); });
 }
 
 /**
@@ -189,18 +196,10 @@ Observables noh(const Scene& scene, const sph::Particles<1>& p) {
   const double x0 = bl.lower_corner[0] + bl.size[0], t = scene.end_time;
   const double shock = 0.5 * (g - 1.0) * u0 * t;
   const double rho_s = rho0 * (g + 1.0) / (g - 1.0), p_s = 0.5 * (g + 1.0) * rho0 * u0 * u0;
-  double e_rho = 0, e_u = 0, e_p = 0;
-  for (std::size_t i = 0; i < p.n_real; ++i) {
-    const double d = p.x[i][0] - x0;
-    if (std::abs(d) > 0.5) continue;
-    const bool inside = std::abs(d) < shock;
-    const double rho_x = inside ? rho_s : rho0, u_x = inside ? 0.0 : (d < 0 ? u0 : -u0);
-    const double vol = p.m[i] / p.rho[i];
-    e_rho += vol * std::abs(p.rho[i] - rho_x);
-    e_u += vol * std::abs(p.v[i][0] - u_x);
-    e_p += vol * std::abs(p.p[i] - (inside ? p_s : 0.0));
-  }
-  return {{"l1_density", e_rho}, {"l1_velocity", e_u}, {"l1_pressure", e_p}};
+  return l1_errors(p, x0, [&](double d) {
+    return std::abs(d) < shock ? exact::GasState{rho_s, 0.0, p_s}
+                               : exact::GasState{rho0, d < 0 ? u0 : -u0, 0.0};
+  });
 }
 
 template <int dim>

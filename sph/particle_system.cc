@@ -242,7 +242,6 @@ void ParticleSystem<dim>::update_neighbours() {
     for (std::size_t g = p_.n_real; g < p_.size(); ++g) list_radius_[g] = list_radius_[ghost_source_[g - p_.n_real][0]];
     search_.build(p_.x, p_.n_real, list_radius_);
     x_at_build_.assign(p_.x.begin(), p_.x.begin() + long(p_.n_real));
-    ++list_builds_;
   }
   times_.neighbours +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - neighbours_start).count();

@@ -141,15 +141,12 @@ public:
   const Particles<dim>& particles() const { return p_; }
   const Rates<dim>& rates() const { return r_; }
   const std::vector<materials::Material>& materials() const { return materials_; }
-  const SphOptions& options() const { return opt_; }
   /// The smoothing length that sets particle i's time step (ASPH: the smallest axis of H).
   double step_length(std::size_t i) const { return opt_.asph ? h_lo_[i] : p_.h[i]; }
   std::size_t n_real() const { return p_.n_real; }
   std::size_t n_ghost() const { return p_.size() - p_.n_real; }
   /// Pair interactions (ordered pairs inside the kernel support) of the last evaluation.
   std::size_t pair_interactions() const { return pair_interactions_; }
-  /// How often the neighbour lists were rebuilt.
-  std::size_t list_builds() const { return list_builds_; }
   const StageTimes& stage_times() const { return times_; }
 
 private:
@@ -193,7 +190,6 @@ private:
   std::vector<Vec<dim>> x_at_build_;             ///< real positions when the lists were built
   double search_radius_ = 0;
   std::vector<double> list_radius_; ///< per particle (real, then ghost) at the last build
-  std::size_t list_builds_ = 0;
   std::vector<MatD<dim>> sig_; ///< (-p I + s) / rho^2 of every particle, for the pair loop
   std::vector<double> vol_;    ///< m / rho of every particle
   std::vector<MatD<dim>> art_; ///< artificial stress of every particle (when on)

@@ -57,17 +57,17 @@ find_program(PVBATCH pvbatch)
 find_program(XVFB_RUN xvfb-run)
 if(PVBATCH AND XVFB_RUN)
   add_test(NAME paraview_taylor_plate_sph
-           COMMAND ${XVFB_RUN} -a ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_check.py
+           COMMAND ${XVFB_RUN} -a -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_check.py
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_sph/taylor_plate_sph.pvd
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_sph/final_plastic_strain.png)
   set_tests_properties(paraview_taylor_plate_sph PROPERTIES FIXTURES_REQUIRED taylor_plate_sph
                        LABELS regression TIMEOUT 300)
   add_test(NAME paraview_taylor_plate_asph_ellipses
-           COMMAND ${XVFB_RUN} -a ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_ellipses.py
+           COMMAND ${XVFB_RUN} -a -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_ellipses.py
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_asph/taylor_plate_asph.pvd
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_asph/final_ellipses.png)
   add_test(NAME paraview_plate_penetration_sph
-           COMMAND ${XVFB_RUN} -a ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_penetration.py
+           COMMAND ${XVFB_RUN} -a -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_penetration.py
                    ${IMPACT_TEST_OUTPUT}/plate_penetration_sph/plate_penetration_sph.pvd
                    ${IMPACT_TEST_OUTPUT}/plate_penetration_sph/debris_cloud.png)
   set_tests_properties(paraview_plate_penetration_sph PROPERTIES

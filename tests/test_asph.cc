@@ -56,26 +56,20 @@ std::pair<double, sph::MatD<dim>> kernel_moments(const sph::MatD<dim>& H, int n)
 
 } // namespace
 
-TEST(AsphKernel, IntegratesToOneWithMinusIdentityFirstMoment2D) {
-  std::mt19937 rng(7);
-  for (int trial = 0; trial < 4; ++trial) {
-    const auto H = random_spd<2>(rng, 0.3);
-    const auto [m0, m1] = kernel_moments<2>(H, 800);
-    EXPECT_NEAR(m0, 1.0, 1e-4) << H;
-    // integration by parts: int grad W (x) x dV = -I
-    EXPECT_LT((m1 + sph::MatD<2>::Identity()).norm(), 1e-3) << m1;
+/// For random SPD H: the kernel integrates to 1 and, by parts, int grad W (x) x dV = -I.
+template <int dim>
+void check_moments(unsigned seed, int trials, int cells, double tol0, double tol1) {
+  std::mt19937 rng(seed);
+  for (int trial = 0; trial < trials; ++trial) {
+    const auto H = random_spd<dim>(rng, 0.3);
+    const auto [m0, m1] = kernel_moments<dim>(H, cells);
+    EXPECT_NEAR(m0, 1.0, tol0) << H;
+    EXPECT_LT((m1 + sph::MatD<dim>::Identity()).norm(), tol1) << m1;
   }
 }
 
-TEST(AsphKernel, IntegratesToOneWithMinusIdentityFirstMoment3D) {
-  std::mt19937 rng(11);
-  for (int trial = 0; trial < 2; ++trial) {
-    const auto H = random_spd<3>(rng, 0.3);
-    const auto [m0, m1] = kernel_moments<3>(H, 120);
-    EXPECT_NEAR(m0, 1.0, 2e-3) << H;
-    EXPECT_LT((m1 + sph::MatD<3>::Identity()).norm(), 1e-2) << m1;
-  }
-}
+TEST(AsphKernel, IntegratesToOneWithMinusIdentityFirstMoment2D) { check_moments<2>(7, 4, 800, 1e-4, 1e-3); }
+TEST(AsphKernel, IntegratesToOneWithMinusIdentityFirstMoment3D) { check_moments<3>(11, 2, 120, 2e-3, 1e-2); }
 
 TEST(AsphKernel, IsotropicTensorEqualsScalarKernel) {
   const double h = 0.37;

@@ -20,8 +20,6 @@ double observable(const io::RunSummary& s, const std::string& name) {
   return NAN;
 }
 
-} // namespace
-
 /// Least-squares slope of log error against log N, as a positive order.
 double observed_order(const std::vector<double>& n, const std::vector<double>& e) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -33,55 +31,55 @@ double observed_order(const std::vector<double>& n, const std::vector<double>& e
   return -(m * sxy - sx * sy) / (m * sxx - sx * sx);
 }
 
-TEST(Noh, SphErrorsFallWithResolution) {
-  const std::string file = std::string(IMPACT_SOURCE_DIR) + "/problems/verification/noh_sph.prm";
-  std::vector<double> n = {100, 200, 400, 800}, rho, u, p;
+/// L1 errors of a 1D verification scene at several resolutions (particles of body 1 per unit
+/// length; body 2 gets `right_fraction` of them).
+struct Study {
+  std::vector<double> n, rho, u, p;
+};
+
+Study run_study(const std::string& scene_name, std::vector<double> n, double right_fraction) {
+  const std::string file = std::string(IMPACT_SOURCE_DIR) + "/problems/verification/" + scene_name + ".prm";
+  Study st{n, {}, {}, {}};
   for (double k : n) {
-    const std::string count = std::to_string(int(k));
-    auto scene = io::read_scene(file, {"Body 1/Particles=" + count, "Body 2/Particles=" + count});
+    const int left = int(k), right = int(k * right_fraction);
+    auto scene = io::read_scene(file, {"Body 1/Particles=" + std::to_string(left),
+                                       "Body 2/Particles=" + std::to_string(right)});
     scene.quiet = true;
     scene.write_frames = false;
-    scene.output_dir = (std::filesystem::temp_directory_path() / ("impact_noh_" + count)).string();
+    scene.output_dir =
+        (std::filesystem::temp_directory_path() / ("impact_" + scene_name + "_" + std::to_string(left))).string();
     const auto s = app::run_scene(scene);
-    ASSERT_EQ(s.status, "completed");
-    rho.push_back(observable(s, "l1_density"));
-    u.push_back(observable(s, "l1_velocity"));
-    p.push_back(observable(s, "l1_pressure"));
-    std::printf("N = %4.0f: L1 density %.5f, velocity %.5f, pressure %.5f\n", k, rho.back(), u.back(), p.back());
+    EXPECT_EQ(s.status, "completed");
+    st.rho.push_back(observable(s, "l1_density"));
+    st.u.push_back(observable(s, "l1_velocity"));
+    st.p.push_back(observable(s, "l1_pressure"));
+    std::printf("%s N = %4d: L1 density %.5f, velocity %.5f, pressure %.5f\n", scene_name.c_str(), left,
+                st.rho.back(), st.u.back(), st.p.back());
   }
-  for (std::size_t k = 1; k < n.size(); ++k) {
-    EXPECT_LT(rho[k], rho[k - 1]);
-    EXPECT_LT(p[k], p[k - 1]);
-  }
-  std::printf("observed L1 orders: density %.2f, velocity %.2f, pressure %.2f\n", observed_order(n, rho),
-              observed_order(n, u), observed_order(n, p));
+  std::printf("observed L1 orders: density %.2f, velocity %.2f, pressure %.2f\n", observed_order(n, st.rho),
+              observed_order(n, st.u), observed_order(n, st.p));
+  return st;
+}
+
+void expect_falling(const std::vector<double>& e, const char* what) {
+  for (std::size_t k = 1; k < e.size(); ++k) EXPECT_LT(e[k], e[k - 1]) << what << " at resolution " << k;
+}
+
+} // namespace
+
+TEST(Noh, SphErrorsFallWithResolution) {
+  const auto st = run_study("noh_sph", {100, 200, 400, 800}, 1.0);
+  expect_falling(st.rho, "density");
+  expect_falling(st.p, "pressure");
   // the wall heating at the centre limits SPH's Noh below first order; asserted: clearly converging
-  EXPECT_GT(observed_order(n, rho), 0.4);
+  EXPECT_GT(observed_order(st.n, st.rho), 0.4);
 }
 
 TEST(Sod, SphConvergesAtFirstOrder) {
-  const std::string file = std::string(IMPACT_SOURCE_DIR) + "/problems/verification/sod_sph.prm";
-  std::vector<double> n_left = {100, 200, 400, 800}, rho, u, p;
-  for (double n : n_left) {
-    auto scene = io::read_scene(file, {"Body 1/Particles=" + std::to_string(int(n)),
-                                       "Body 2/Particles=" + std::to_string(int(n) / 8)});
-    scene.quiet = true;
-    scene.write_frames = false;
-    scene.output_dir = (std::filesystem::temp_directory_path() / ("impact_sod_" + std::to_string(int(n)))).string();
-    const auto s = app::run_scene(scene);
-    ASSERT_EQ(s.status, "completed");
-    rho.push_back(observable(s, "l1_density"));
-    u.push_back(observable(s, "l1_velocity"));
-    p.push_back(observable(s, "l1_pressure"));
-    std::printf("N = %4.0f: L1 density %.5f, velocity %.5f, pressure %.5f\n", n, rho.back(), u.back(), p.back());
-  }
-  for (std::size_t k = 1; k < n_left.size(); ++k) {
-    EXPECT_LT(rho[k], rho[k - 1]);
-    EXPECT_LT(u[k], u[k - 1]);
-    EXPECT_LT(p[k], p[k - 1]);
-  }
-  auto order = [&](const std::vector<double>& e) { return observed_order(n_left, e); };
-  std::printf("observed L1 orders: density %.2f, velocity %.2f, pressure %.2f\n", order(rho), order(u),
-              order(p));
-  EXPECT_GT(order(rho), 0.7); // about 1 is the best a shock allows
+  // equal-mass particles: the right gas (density 0.125) gets an eighth of the left's count
+  const auto st = run_study("sod_sph", {100, 200, 400, 800}, 1.0 / 8.0);
+  expect_falling(st.rho, "density");
+  expect_falling(st.u, "velocity");
+  expect_falling(st.p, "pressure");
+  EXPECT_GT(observed_order(st.n, st.rho), 0.7); // about 1 is the best a shock allows
 }
