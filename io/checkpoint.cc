@@ -213,6 +213,7 @@ void write_checkpoint(const std::string& path, const Checkpoint<dim>& c) {
     w.data("lists/ghost_source", s.ghost_source);
     w.data("lists/h_lo", s.h_lo);
     w.data("lists/h_hi", s.h_hi);
+    w.data("lists/H_at_build", s.H_at_build);
     w.attribute("search_radius", s.search_radius);
     w.attribute("internal_steps", s.steps);
     if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw CheckpointError("cannot flush " + tmp);
@@ -279,6 +280,7 @@ Checkpoint<dim> read_checkpoint(const std::string& path) {
   s.ghost_source = rd.data<std::array<int, 2>>("lists/ghost_source");
   s.h_lo = rd.data<double>("lists/h_lo");
   s.h_hi = rd.data<double>("lists/h_hi");
+  s.H_at_build = rd.data<sph::MatD<dim>>("lists/H_at_build");
   s.search_radius = rd.number<double>("search_radius");
   s.steps = rd.number<long>("internal_steps");
   // indices must point at real particles or ghosts

@@ -36,6 +36,19 @@ public:
   const std::vector<std::vector<int>>& lists() const { return lists_; }
   void set_lists(std::vector<std::vector<int>> lists) { lists_ = std::move(lists); }
 
+  /// Keep only the entries (i, j) with keep(i, j) (which must be symmetric to keep the lists so).
+  template <class Keep>
+  void filter(const Keep& keep) {
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < long(lists_.size()); ++i) {
+      auto& l = lists_[std::size_t(i)];
+      std::size_t out = 0;
+      for (const int j : l)
+        if (keep(int(i), j)) l[out++] = j;
+      l.resize(out);
+    }
+  }
+
   /// Total number of (ordered) pairs found in the last build.
   std::size_t pair_count() const;
 

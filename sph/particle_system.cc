@@ -184,9 +184,34 @@ bool ParticleSystem<dim>::lists_valid() const {
   // A pair left out had r >= max(R_i, R_j) at the build and can have closed by twice the largest
   // displacement since; it still lies outside both supports while 2 h_k + 2 d_max <= R_k for all k.
   const double closing = 2.0 * std::sqrt(d2);
+  constexpr double S = CubicSpline<dim>::support;
   for (std::size_t i = 0; i < p_.n_real; ++i)
-    if (CubicSpline<dim>::support * reach_length(i) + closing > list_radius_[i]) return false;
+    if (S * reach_length(i) + closing > list_radius_[i]) return false;
+  if (!opt_.asph) return true;
+  // A pair left out of an ASPH list had |G_k^b x^b| >= S (1 + skin) for both k (b: at the build).
+  // Now |G_k^b x| >= S (1 + skin) - |G_k^b|_2 closing, and |G_k x| >= |G_k^b x| / |G_k^b H_k|_2, with
+  // |B|_2 <= 1 + |B - I|_F; the pair is still outside both supports while that bound is >= S.
+  // (A ghost has its source's bounds: both are mirrored.)
+  if (H_at_build_.size() != p_.n_real) return false;
+  for (std::size_t i = 0; i < p_.n_real; ++i) {
+    const MatD<dim> B = G_at_build_[i] * p_.H[i];
+    const double stretch = 1.0 + (B - MatD<dim>::Identity()).norm();
+    if (S * (1.0 + opt_.neighbour_skin) - g_norm_at_build_[i] * closing < S * stretch) return false;
+  }
   return true;
+}
+
+template <int dim>
+void ParticleSystem<dim>::invert_build_tensors() {
+  const std::size_t n = H_at_build_.size();
+  G_at_build_.resize(n);
+  g_norm_at_build_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    G_at_build_[i] = H_at_build_[i].inverse();
+    Eigen::SelfAdjointEigenSolver<MatD<dim>> es;
+    es.computeDirect(0.5 * (H_at_build_[i] + H_at_build_[i].transpose()), Eigen::EigenvaluesOnly);
+    g_norm_at_build_[i] = 1.0 / es.eigenvalues().minCoeff();
+  }
 }
 
 template <int dim>
@@ -241,6 +266,18 @@ void ParticleSystem<dim>::update_neighbours() {
     list_radius_.resize(p_.size());
     for (std::size_t g = p_.n_real; g < p_.size(); ++g) list_radius_[g] = list_radius_[ghost_source_[g - p_.n_real][0]];
     search_.build(p_.x, p_.n_real, list_radius_);
+    if (opt_.asph) { // keep the pairs inside either inflated ellipse (ghosts carry mirrored H)
+      std::vector<MatD<dim>> G(p_.size());
+      for (std::size_t i = 0; i < p_.size(); ++i) G[i] = p_.H[i].inverse();
+      const double reach2 = std::pow(Kernel::support * (1.0 + opt_.neighbour_skin), 2);
+      search_.filter([&](int i, int j) {
+        const Vec<dim> xij = p_.x[i] - p_.x[j];
+        return (G[i] * xij).squaredNorm() < reach2 || (G[j] * xij).squaredNorm() < reach2;
+      });
+      H_at_build_.assign(p_.H.begin(), p_.H.begin() + long(p_.n_real));
+      invert_build_tensors();
+    }
+    build_pair_index();
     x_at_build_.assign(p_.x.begin(), p_.x.begin() + long(p_.n_real));
   }
   times_.neighbours +=
@@ -328,15 +365,88 @@ MatD<dim> ParticleSystem<dim>::artificial_stress_of(std::size_t i) const {
 }
 
 template <int dim>
+void ParticleSystem<dim>::build_pair_index() {
+  const std::size_t n = p_.n_real;
+  list_offset_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) list_offset_[i + 1] = list_offset_[i] + search_.neighbours(i).size();
+  mirror_.assign(list_offset_[n], -1);
+  pair_.resize(list_offset_[n]);
+  // lists are symmetric among real particles (|x_ij| < max(R_i, R_j)), so j -> i exists
+#pragma omp parallel for schedule(static)
+  for (long li = 0; li < long(n); ++li) {
+    const auto& list = search_.neighbours(std::size_t(li));
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const int j = list[k];
+      if (j >= int(n)) continue;
+      const auto& back = search_.neighbours(std::size_t(j));
+      const auto at = std::find(back.begin(), back.end(), int(li));
+      if (at == back.end())
+        throw std::logic_error("neighbour lists are not symmetric at particles " + std::to_string(li) +
+                               ", " + std::to_string(j));
+      mirror_[list_offset_[li] + k] = long(list_offset_[j] + std::size_t(at - back.begin()));
+    }
+  }
+}
+
+template <int dim>
+template <class Smoothing, bool artificial_stress>
+void ParticleSystem<dim>::pair_terms(const Smoothing& smoothing) {
+  constexpr bool tensor = std::is_same_v<Smoothing, TensorSmoothing<dim>>;
+  const bool need_w = artificial_stress || (tensor && smooth_due_);
+  const long n = long(p_.n_real);
+  // Each unordered pair is evaluated by its lower index (a ghost only by its real partner) and
+  // written to both entries; every entry has one writer. The terms are exactly symmetric (or
+  // antisymmetric) in i, j, so the sums below do not depend on which side evaluated them.
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const auto& list = search_.neighbours(std::size_t(i));
+    const Vec<dim> xi = p_.x[i], vi = p_.v[i];
+    const double rhoi = p_.rho[i], ci = p_.c[i];
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const int j = list[k];
+      if (j < i) continue;
+      const std::size_t e = list_offset_[i] + k;
+      const long back = mirror_[e];
+      PairTerms t{Vec<dim>::Zero(), 0.0, 0.0, 0.0, 0.0, false};
+      const Vec<dim> xij = xi - p_.x[j];
+      const double r2 = xij.squaredNorm();
+      double hij;
+      t.inside = smoothing.pair(int(i), j, xij, r2, t.grad, hij, need_w ? &t.w : nullptr);
+      if (t.inside) {
+        // Monaghan (1992) viscosity, active in approach only
+        const double v_dot_x = (vi - p_.v[j]).dot(xij);
+        if (v_dot_x < 0) {
+          const double mu = hij * v_dot_x / (r2 + opt_.eta2 * hij * hij);
+          const double c_bar = 0.5 * (ci + p_.c[j]);
+          const double rho_bar = 0.5 * (rhoi + p_.rho[j]);
+          t.pi = (-opt_.alpha * c_bar * mu + opt_.beta * mu * mu) / rho_bar;
+          t.mu = -mu;
+        }
+        if constexpr (artificial_stress) {
+          const double f = t.w / smoothing.at_spacing(int(i), j, opt_.h_over_dx);
+          t.fn = opt_.artificial_stress_n == 4.0 ? (f * f) * (f * f) : std::pow(f, opt_.artificial_stress_n);
+        }
+      }
+      pair_[e] = t;
+      if (back >= 0) {
+        t.grad = -t.grad;
+        pair_[std::size_t(back)] = t;
+      }
+    }
+  }
+}
+
+template <int dim>
 template <class Smoothing, bool artificial_stress>
 void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
+  pair_terms<Smoothing, artificial_stress>(smoothing);
   const long n = long(p_.n_real);
   const auto& sig = sig_;
   std::size_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (long i = 0; i < n; ++i) {
-    const Vec<dim> xi = p_.x[i], vi = p_.v[i];
-    const double rhoi = p_.rho[i], ci = p_.c[i];
+    const Vec<dim> vi = p_.v[i];
+    const double rhoi = p_.rho[i];
     double drho = 0, de = 0, max_mu = 0;
     Vec<dim> dv = Vec<dim>::Zero();
     MatD<dim> L = MatD<dim>::Zero();
@@ -349,46 +459,32 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
         w_sum = vol_[i] * smoothing.value(int(i), int(i), Vec<dim>::Zero());
         g_sum = w_sum * G_[i];
       }
-    for (const int j : search_.neighbours(i)) {
-      const Vec<dim> xij = xi - p_.x[j];
-      const double r2 = xij.squaredNorm();
-      Vec<dim> gradW;
-      double hij;
-      double w = 0;
-      const bool need_w = artificial_stress || (tensor && smooth_due_);
-      if (!smoothing.pair(int(i), j, xij, r2, gradW, hij, need_w ? &w : nullptr)) continue;
+    const auto& list = search_.neighbours(std::size_t(i));
+    const PairTerms* terms = pair_.data() + list_offset_[i];
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const PairTerms& t = terms[k];
+      if (!t.inside) continue;
+      const int j = list[k];
+      const Vec<dim>& gradW = t.grad;
       if constexpr (tensor)
         if (smooth_due_) {
-          g_sum += (vol_[j] * w) * G_[j];
-          w_sum += vol_[j] * w;
+          g_sum += (vol_[j] * t.w) * G_[j];
+          w_sum += vol_[j] * t.w;
         }
       ++pairs;
       const Vec<dim> vij = vi - p_.v[j];
       const double mj = p_.m[j];
       const double v_dot_grad = vij.dot(gradW);
-
-      // Monaghan (1992) viscosity, active in approach only
-      double pi_ij = 0;
-      const double v_dot_x = vij.dot(xij);
-      if (v_dot_x < 0) {
-        const double mu = hij * v_dot_x / (r2 + opt_.eta2 * hij * hij);
-        const double c_bar = 0.5 * (ci + p_.c[j]);
-        const double rho_bar = 0.5 * (rhoi + p_.rho[j]);
-        pi_ij = (-opt_.alpha * c_bar * mu + opt_.beta * mu * mu) / rho_bar;
-        max_mu = std::max(max_mu, -mu);
-      }
+      max_mu = std::max(max_mu, t.mu);
 
       drho += (opt_.normalised_continuity ? rhoi * vol_[j] : mj) * v_dot_grad;
       L -= vol_[j] * vij * gradW.transpose();
       const Vec<dim> sig_i_grad = sig[i] * gradW;
-      dv += mj * (sig_i_grad + sig[j] * gradW - pi_ij * gradW);
-      de += -mj * vij.dot(sig_i_grad) + 0.5 * mj * pi_ij * v_dot_grad;
+      dv += mj * (sig_i_grad + sig[j] * gradW - t.pi * gradW);
+      de += -mj * vij.dot(sig_i_grad) + 0.5 * mj * t.pi * v_dot_grad;
       if constexpr (artificial_stress) {
         // symmetric in i, j like the viscosity: momentum exact, its work paired in the energy
-        const double f = w / smoothing.at_spacing(int(i), j, opt_.h_over_dx);
-        const double fn = opt_.artificial_stress_n == 4.0 ? (f * f) * (f * f)
-                                                          : std::pow(f, opt_.artificial_stress_n);
-        const Vec<dim> a_grad = fn * ((art_[i] + art_[j]) * gradW);
+        const Vec<dim> a_grad = t.fn * ((art_[i] + art_[j]) * gradW);
         dv += mj * a_grad;
         de -= 0.5 * mj * vij.dot(a_grad);
       }
@@ -573,6 +669,7 @@ Snapshot<dim> ParticleSystem<dim>::snapshot() const {
   s.ghost_source = ghost_source_;
   s.lists = search_.lists();
   s.h_lo = h_lo_;
+  s.H_at_build = H_at_build_;
   s.h_hi = h_hi_;
   return s;
 }
@@ -592,10 +689,13 @@ void ParticleSystem<dim>::restore(const Snapshot<dim>& s) {
   search_radius_ = s.search_radius;
   ghost_source_ = s.ghost_source;
   search_.set_lists(s.lists);
+  build_pair_index();
   if (opt_.asph) {
-    if (s.h_lo.size() != p_.n_real || s.h_hi.size() != p_.n_real)
-      throw std::invalid_argument("restart: the checkpoint lacks the ASPH eigenvalue ranges");
+    if (s.h_lo.size() != p_.n_real || s.h_hi.size() != p_.n_real || s.H_at_build.size() != p_.n_real)
+      throw std::invalid_argument("restart: the checkpoint lacks the ASPH eigenvalue ranges or list tensors");
     h_lo_ = s.h_lo;
+    H_at_build_ = s.H_at_build;
+    invert_build_tensors();
     h_hi_ = s.h_hi;
   }
 }

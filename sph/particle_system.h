@@ -112,6 +112,7 @@ struct Snapshot {
   std::vector<std::array<int, 2>> ghost_source;
   std::vector<std::vector<int>> lists;
   std::vector<double> h_lo, h_hi; ///< ASPH: eigenvalue range of H, as the limits last left it
+  std::vector<MatD<dim>> H_at_build; ///< ASPH: H of the real particles when the lists were built
 };
 
 template <int dim>
@@ -161,6 +162,14 @@ private:
   void update_neighbours();
   template <class Smoothing>
   void sum_density(const Smoothing& smoothing);
+  /// The list's entries (offset of each particle's list, and the entry of the reverse pair j -> i
+  /// for a real neighbour j), rebuilt with the lists.
+  void build_pair_index();
+  /// First pass over the pairs: the symmetric terms (kernel gradient, value, viscosity) once per
+  /// unordered pair, written to both of its entries.
+  template <class Smoothing, bool artificial_stress>
+  void pair_terms(const Smoothing& smoothing);
+  /// Second pass: the rates of each particle, summed over its list in list order.
   template <class Smoothing, bool artificial_stress>
   void pair_loop(const Smoothing& smoothing);
   /// Artificial stress R = -eps sum_{sigma_a > 0} sigma_a / rho^2 n_a n_a^T of particle i.
@@ -193,6 +202,16 @@ private:
   std::vector<MatD<dim>> sig_; ///< (-p I + s) / rho^2 of every particle, for the pair loop
   std::vector<double> vol_;    ///< m / rho of every particle
   std::vector<MatD<dim>> art_; ///< artificial stress of every particle (when on)
+  /// What a pair shares, stored per list entry (i -> j): grad_i W_ij, W_ij, Monaghan's Pi_ij and
+  /// -mu_ij (0 when receding), and the artificial-stress factor (W_ij / W(dx))^n.
+  struct PairTerms {
+    Vec<dim> grad;
+    double w, pi, mu, fn;
+    bool inside; ///< inside the kernel support
+  };
+  std::vector<std::size_t> list_offset_; ///< first entry of particle i's list (real particles, + end)
+  std::vector<long> mirror_;             ///< entry of j -> i for entry i -> j (-1: j is a ghost)
+  std::vector<PairTerms> pair_;
   long steps_ = 0;
   bool smooth_due_ = false;           ///< ASPH: this step smooths the G field
   std::vector<MatD<dim>> g_smoothed_; ///< ASPH: the smoothed G, summed in the pair loop
@@ -202,6 +221,13 @@ private:
   std::vector<MatD<dim>> G2_;     ///< ASPH: G G
   std::vector<double> h_lo_, h_hi_; ///< ASPH: smallest and largest eigenvalue of H (real)
   std::vector<MatD<dim>> H_half_;
+  // ASPH lists keep the pairs inside either particle's ellipse |G x| < support (1 + skin), with G
+  // as it was at the build; they stay valid while H's change since then cannot have closed the skin.
+  std::vector<MatD<dim>> H_at_build_; ///< H of the real particles at the build
+  std::vector<MatD<dim>> G_at_build_; ///< its inverse
+  std::vector<double> g_norm_at_build_; ///< |G_at_build|_2 = 1 / smallest eigenvalue of H there
+  /// ASPH: the inverses of H_at_build_ (after a build or a restore).
+  void invert_build_tensors();
 
   // the half-step state of the leapfrog
   std::vector<Vec<dim>> v_half_;

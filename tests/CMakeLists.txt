@@ -52,22 +52,24 @@ add_test(NAME regression_taylor_plate_asph COMMAND regression_tests --gtest_filt
 set_tests_properties(regression_taylor_plate_asph PROPERTIES FIXTURES_REQUIRED taylor_plate_asph
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
 
-# ParaView opens the series and renders the last frame
+# ParaView opens the series and renders the last frame. Each test starts its search for a free X
+# display at its own number: an X server of the test before may still hold the socket of the
+# display it had (a new Xvfb on it fails and pvbatch meets the dying one).
 find_program(PVBATCH pvbatch)
 find_program(XVFB_RUN xvfb-run)
 if(PVBATCH AND XVFB_RUN)
   add_test(NAME paraview_taylor_plate_sph
-           COMMAND ${XVFB_RUN} -a -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_check.py
+           COMMAND ${XVFB_RUN} -a -n 91 -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_check.py
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_sph/taylor_plate_sph.pvd
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_sph/final_plastic_strain.png)
   set_tests_properties(paraview_taylor_plate_sph PROPERTIES FIXTURES_REQUIRED taylor_plate_sph
                        LABELS regression TIMEOUT 300)
   add_test(NAME paraview_taylor_plate_asph_ellipses
-           COMMAND ${XVFB_RUN} -a -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_ellipses.py
+           COMMAND ${XVFB_RUN} -a -n 93 -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_ellipses.py
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_asph/taylor_plate_asph.pvd
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_asph/final_ellipses.png)
   add_test(NAME paraview_plate_penetration_sph
-           COMMAND ${XVFB_RUN} -a -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_penetration.py
+           COMMAND ${XVFB_RUN} -a -n 95 -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_penetration.py
                    ${IMPACT_TEST_OUTPUT}/plate_penetration_sph/plate_penetration_sph.pvd
                    ${IMPACT_TEST_OUTPUT}/plate_penetration_sph/debris_cloud.png)
   set_tests_properties(paraview_plate_penetration_sph PROPERTIES
