@@ -108,9 +108,10 @@ std::array<double, 3> Tillotson::expanded(double rho, double e) const {
   return {p, dp_drho, dp_de};
 }
 
-EosState Tillotson::evaluate(double rho, double e) const {
-  check_state(rho, e, "Tillotson");
+EosState Tillotson::evaluate(double rho, double e_in) const {
+  check_state(rho, e_in, "Tillotson");
   const auto& q = prm_;
+  const double e = std::max(e_in, 0.0); // below the reference state: the cold curve
   std::array<double, 3> r;
   if (rho >= q.rho0 || e <= q.E_iv) {
     r = compressed(rho, e);

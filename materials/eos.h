@@ -101,6 +101,10 @@ private:
  * The sound speed c^2 = dP/drho|_e + P/rho^2 dP/de|_rho is analytic in each region and floored at
  * c_floor = floor_fraction sqrt(A / rho0).
  *
+ * Negative specific energy (below the reference state, which SPH's pairwise energy exchange can
+ * reach in a strongly expanding particle): the thermal terms are evaluated at e = 0, i.e. the cold
+ * curve. Unclamped, omega = 1 + e / (E0 eta^2) passes through 0 at e = -E0 eta^2 and P diverges.
+ *
  * Strongly expanded states: below rho_cut = cut_ratio rho0 the material is taken as fragmented and
  * carries no tension (P = max(P, 0)); everywhere P >= -tension_limit (spall). Both are parameters;
  * cut_ratio 0 and tension_limit infinite leave the textbook form.

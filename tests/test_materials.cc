@@ -215,9 +215,13 @@ TEST(Tillotson, SoundSpeedPositiveAndMatchingFiniteDifference) {
       // away from the floor and the region edges, c^2 is the isentropic derivative
       const bool near_edge = std::abs(eta - 1) < 0.02 || std::abs(e - 2.7e6) < 0.1e6 ||
                              std::abs(e - 14.1e6) < 0.1e6;
+      // (at e = 1 kJ/kg for the e = 0 row: the cold-curve clamp below e = 0 is a kink at e = 0,
+      // which the isentrope through e = 0 only leaves upwards, de = p / rho^2 drho >= 0)
+      const double e_fd = std::max(e, 1e3);
+      const double c_fd = eos.evaluate(rho, e_fd).c;
       if (st.c > 1.01 * 0.01 * std::sqrt(75.2e9 / 2700) && !near_edge) {
-        EXPECT_NEAR(st.c * st.c, isentropic_c2(eos, rho, e), 1e-5 * st.c * st.c)
-            << "eta " << eta << " e " << e;
+        EXPECT_NEAR(c_fd * c_fd, isentropic_c2(eos, rho, e_fd), 1e-5 * c_fd * c_fd)
+            << "eta " << eta << " e " << e_fd;
         ++checked;
       }
     }
@@ -233,4 +237,20 @@ TEST(Tillotson, ExpandedStatesTreatment) {
   EXPECT_GE(eos.evaluate(2700 * 0.85, 0.0).p, -1e9); // tension limited
   EXPECT_LT(eos.evaluate(2700 * 0.99, 0.0).p, 0.0);  // small tension kept
   EXPECT_THROW(eos.evaluate(0.0, 1e6), NonPhysicalState);
+}
+
+TEST(Tillotson, NegativeEnergyFollowsTheColdCurve) {
+  // Unclamped, omega = 1 + e / (E0 eta^2) vanishes at e = -E0 eta^2 and the pressure diverges (the
+  // 4 TPa of an ASPH penetration run at eta 1.15, e = -6.7 MJ/kg); below e = 0 the cold curve holds.
+  const Tillotson eos(aluminium());
+  for (double eta : {0.7, 1.0, 1.15, 2.0}) {
+    const auto cold = eos.evaluate(2700 * eta, 0.0);
+    for (double e : {-1e3, -5e6, -5e6 * eta * eta, -50e6}) {
+      const auto st = eos.evaluate(2700 * eta, e);
+      EXPECT_DOUBLE_EQ(st.p, cold.p) << "eta " << eta << " e " << e;
+      EXPECT_DOUBLE_EQ(st.c, cold.c) << "eta " << eta << " e " << e;
+    }
+  }
+  // the compressed cold curve is A mu + B mu^2
+  EXPECT_NEAR(eos.evaluate(2700 * 1.15, -6.7e6).p, 75.2e9 * 0.15 + 65.0e9 * 0.0225, 1e-3);
 }
