@@ -44,6 +44,7 @@ endfunction()
 
 add_subdirectory(materials)
 add_subdirectory(sph)
+add_subdirectory(fem)
 add_subdirectory(problems)
 add_subdirectory(io)
 add_subdirectory(apps)

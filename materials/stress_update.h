@@ -7,6 +7,8 @@
 
 #include "materials/tensor.h"
 
+#include <Eigen/LU>
+
 namespace materials {
 
 /**
@@ -17,6 +19,18 @@ namespace materials {
 inline Mat3 jaumann_rate(const Mat3& s, const Mat3& L, double shear_modulus) {
   const Mat3 w = skew(L);
   return 2.0 * shear_modulus * deviator(sym(L)) + w * s - s * w;
+}
+
+/**
+ * One objective increment of the Jaumann rate over dt (Hughes & Winget 1980), for the explicit FE
+ * update: the stress is turned by the exactly orthogonal Q = (I - dt W / 2)^-1 (I + dt W / 2),
+ * then the elastic increment 2 G dev(D) dt is added. A pure spin keeps every invariant of s to
+ * round-off (the rate form s + dt (W s - s W) changes them at O(dt^2) a step).
+ */
+inline Mat3 jaumann_increment(const Mat3& s, const Mat3& L, double shear_modulus, double dt) {
+  const Mat3 half_spin = 0.5 * dt * skew(L);
+  const Mat3 q = (Mat3::Identity() - half_spin).inverse() * (Mat3::Identity() + half_spin);
+  return q * s * q.transpose() + 2.0 * shear_modulus * dt * deviator(sym(L));
 }
 
 /**

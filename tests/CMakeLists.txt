@@ -77,3 +77,8 @@ if(PVBATCH AND XVFB_RUN)
   set_tests_properties(paraview_taylor_plate_asph_ellipses PROPERTIES
                        FIXTURES_REQUIRED taylor_plate_asph LABELS regression TIMEOUT 300)
 endif()
+
+# the FE solid (deal.II)
+add_executable(fem_tests test_fem.cc)
+target_link_libraries(fem_tests PRIVATE fem GTest::gtest_main)
+gtest_discover_tests(fem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,440 @@
+/**
+ * @file fem/solid.cc
+ * @brief The explicit FE solid (see solid.h).
+ */
+#include "fem/solid.h"
+
+#include "fem/convert.h"
+#include "materials/stress_update.h"
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace fem {
+
+namespace {
+
+/// The dim x dim block of a 3x3 tensor, and a dim x dim tensor embedded in 3x3.
+template <int dim>
+Eigen::Matrix<double, dim, dim> block(const Mat3& m) {
+  return m.template topLeftCorner<dim, dim>();
+}
+template <int dim>
+Mat3 embed(const Eigen::Matrix<double, dim, dim>& m) {
+  Mat3 out = Mat3::Zero();
+  out.template topLeftCorner<dim, dim>() = m;
+  return out;
+}
+
+/// The element's characteristic length for the stable step: V / (sqrt(dim) x its largest face),
+/// so that a square or cube of side a gets a / sqrt(dim), the limit of the fully integrated Q1
+/// element with lumped mass; a flattened element gets its thickness.
+template <int dim>
+double characteristic_length(const std::array<Vec<dim>, (1 << dim)>& X, double volume) {
+  double face = 0;
+  if constexpr (dim == 1) {
+    face = 1;
+  } else if constexpr (dim == 2) {
+    for (const auto& [a, b] : {std::pair{0, 1}, std::pair{2, 3}, std::pair{0, 2}, std::pair{1, 3}})
+      face = std::max(face, (X[a] - X[b]).norm());
+  } else {
+    // faces in deal.II's lexicographic vertex order; area of a quad from its diagonals
+    constexpr int faces[6][4] = {{0, 2, 4, 6}, {1, 3, 5, 7}, {0, 1, 4, 5},
+                                 {2, 3, 6, 7}, {0, 1, 2, 3}, {4, 5, 6, 7}};
+    for (const auto& f : faces) {
+      const Eigen::Vector3d d1 = X[f[3]] - X[f[0]], d2 = X[f[2]] - X[f[1]];
+      face = std::max(face, 0.5 * d1.cross(d2).norm());
+    }
+  }
+  return volume / (std::sqrt(double(dim)) * face);
+}
+
+} // namespace
+
+template <int dim>
+Solid<dim>::Solid(std::vector<materials::Material> materials, FemOptions options,
+                  std::vector<Wall<dim>> walls)
+    : materials_(std::move(materials)), opt_(options), walls_(std::move(walls)),
+      fe_(dealii::FE_Q<dim>(1), dim), dof_handler_(tria_) {
+  for (auto& w : walls_) w.normal.normalize();
+}
+
+template <int dim>
+void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
+  parts_ = parts;
+  for (const auto& part : parts_)
+    if (part.material < 0 || part.material >= int(materials_.size()))
+      throw std::invalid_argument("FE part with material id " + std::to_string(part.material) +
+                                  ", but the scene has " + std::to_string(materials_.size()) + " materials");
+  dof_handler_.distribute_dofs(fe_);
+
+  // the reference Q1 element at the 2^dim Gauss points
+  const dealii::FE_Q<dim> q1(1);
+  const dealii::QGauss<dim> gauss(2);
+  for (int q = 0; q < qpoints_per_cell; ++q) {
+    ref_weight_[q] = gauss.weight(q);
+    for (int a = 0; a < nodes_per_cell; ++a) {
+      ref_grad_[q][a] = to_eigen(q1.shape_grad(a, gauss.point(q)));
+      ref_value_[q][a] = q1.shape_value(a, gauss.point(q));
+    }
+  }
+
+  // nodes are the mesh's vertices
+  const auto& vertices = tria_.get_vertices();
+  x_.resize(vertices.size());
+  for (std::size_t k = 0; k < vertices.size(); ++k) x_[k] = to_eigen(vertices[k]);
+  v_.assign(x_.size(), Vec<dim>::Zero());
+  a_.assign(x_.size(), Vec<dim>::Zero());
+  m_.assign(x_.size(), 0.0);
+  node_cells_.assign(x_.size(), {});
+
+  const std::size_t n = tria_.n_active_cells();
+  cell_nodes_.resize(n);
+  part_.resize(n);
+  for (auto* v : {&mass_, &volume_, &rho_, &e_, &p_, &c_, &q_, &length_, &trace_d_, &jac_ratio_,
+                  &dt_cell_, &dt_cell0_})
+    v->assign(n, 0.0);
+  cell_force_.resize(n);
+  qp_data_.initialize(tria_.begin_active(), tria_.end(), qpoints_per_cell);
+  qp_.resize(n * qpoints_per_cell);
+
+  std::size_t c = 0;
+  for (const auto& cell : tria_.active_cell_iterators()) {
+    const auto id = cell->material_id();
+    if (id >= parts_.size())
+      throw std::invalid_argument("element " + std::to_string(c) + " has material id " + std::to_string(id) +
+                                  ", but the scene has " + std::to_string(parts_.size()) + " FE parts");
+    part_[c] = int(id);
+    const auto& part = parts_[id];
+    const auto& mat = materials_[part.material];
+    auto data = qp_data_.get_data(cell);
+    for (int q = 0; q < qpoints_per_cell; ++q) {
+      qp_[c * qpoints_per_cell + q] = data[q].get();
+      data[q]->T = mat.initial_temperature;
+    }
+    std::array<Vec<dim>, nodes_per_cell> X;
+    for (int a = 0; a < nodes_per_cell; ++a) {
+      cell_nodes_[c][a] = int(cell->vertex_index(a));
+      X[a] = x_[cell_nodes_[c][a]];
+      node_cells_[cell_nodes_[c][a]].push_back({int(c), a});
+      v_[cell_nodes_[c][a]] = part.velocity;
+    }
+    // row-sum lumped mass: m_a = rho0 int N_a dV
+    double volume = 0;
+    for (int q = 0; q < qpoints_per_cell; ++q) {
+      Eigen::Matrix<double, dim, dim> J = Eigen::Matrix<double, dim, dim>::Zero();
+      for (int a = 0; a < nodes_per_cell; ++a) J += X[a] * ref_grad_[q][a].transpose();
+      const double dv = J.determinant() * ref_weight_[q];
+      if (!(dv > 0))
+        throw ElementError("element " + std::to_string(c) + " of the initial mesh has a non-positive Jacobian", long(c));
+      volume += dv;
+      for (int a = 0; a < nodes_per_cell; ++a) m_[cell_nodes_[c][a]] += mat.density * ref_value_[q][a] * dv;
+    }
+    volume_[c] = volume;
+    mass_[c] = mat.density * volume;
+    rho_[c] = mat.density;
+    e_[c] = part.internal_energy;
+    const auto st = mat.eos->evaluate(rho_[c], e_[c]);
+    p_[c] = st.p;
+    c_[c] = st.c;
+    ++c;
+  }
+}
+
+template <int dim>
+void Solid<dim>::initialise() {
+  compute_forces(0.0);
+  dt_cell0_ = dt_cell_;
+}
+
+template <int dim>
+void Solid<dim>::compute_forces(double dt) {
+  using MatD = Eigen::Matrix<double, dim, dim>;
+  const long n = long(cell_nodes_.size());
+  long first_bad = std::numeric_limits<long>::max();
+  std::vector<std::string> why(1);
+#pragma omp parallel for schedule(static) reduction(min : first_bad)
+  for (long c = 0; c < n; ++c) {
+    const auto& nodes = cell_nodes_[c];
+    std::array<Vec<dim>, nodes_per_cell> X, V;
+    for (int a = 0; a < nodes_per_cell; ++a) {
+      X[a] = x_[nodes[a]];
+      V[a] = v_[nodes[a]];
+    }
+    // Kinematics: L from v^{n+1/2} on the mid-step mesh x^{n+1/2} = x^{n+1} - dt/2 v^{n+1/2} (then a
+    // rigid rotation increment gives an exactly skew L, whose Hughes–Winget rotation is the
+    // increment itself); volume and forces on the end-of-step mesh.
+    std::array<std::array<Vec<dim>, nodes_per_cell>, qpoints_per_cell> grad;
+    std::array<MatD, qpoints_per_cell> L;
+    std::array<double, qpoints_per_cell> dV;
+    double volume = 0, div = 0, volume_mid = 0, det_lo = std::numeric_limits<double>::infinity(), det_hi = 0;
+    for (int q = 0; q < qpoints_per_cell; ++q) {
+      MatD J = MatD::Zero(), J_mid = MatD::Zero();
+      for (int a = 0; a < nodes_per_cell; ++a) {
+        J += X[a] * ref_grad_[q][a].transpose();
+        J_mid += (X[a] - (0.5 * dt) * V[a]) * ref_grad_[q][a].transpose();
+      }
+      const double det = J.determinant(), det_mid = J_mid.determinant();
+      det_lo = std::min({det_lo, det, det_mid});
+      det_hi = std::max(det_hi, det);
+      const MatD inv_t = J.inverse().transpose(), inv_t_mid = J_mid.inverse().transpose();
+      L[q] = MatD::Zero();
+      for (int a = 0; a < nodes_per_cell; ++a) {
+        grad[q][a] = inv_t * ref_grad_[q][a];
+        L[q] += V[a] * (inv_t_mid * ref_grad_[q][a]).transpose();
+      }
+      dV[q] = det * ref_weight_[q];
+      volume += dV[q];
+      volume_mid += det_mid * ref_weight_[q];
+      div += L[q].trace() * det_mid * ref_weight_[q];
+    }
+    if (!(det_lo > 0)) {
+      first_bad = std::min(first_bad, c);
+      continue;
+    }
+    div /= volume_mid;
+    const auto& mat = materials_[parts_[part_[c]].material];
+    const double G = mat.strength->shear_modulus();
+    const double rho = mass_[c] / volume;
+    const double l = characteristic_length<dim>(X, volume);
+
+    // deviatoric stress at the Gauss points: objective increment, radial return, plastic heating;
+    // its power (trapezoidal in s) feeds the element's energy
+    double dev_power = 0;
+    if (dt > 0 && mat.has_strength())
+      for (int q = 0; q < qpoints_per_cell; ++q) {
+        auto& h = history(std::size_t(c), q);
+        const Mat3 L3 = embed<dim>(L[q]);
+        const Mat3 D = materials::sym(L3);
+        const Mat3 s_old = h.s;
+        h.s = materials::jaumann_increment(h.s, L3, G, dt);
+        if (mat.temperature_from_energy) h.T = mat.temperature_of_energy(e_[c]);
+        const double y = mat.strength->yield_stress({h.eps_p, materials::equivalent_rate(D), h.T});
+        const double d_eps = materials::radial_return(h.s, y, G);
+        if (d_eps > 0) {
+          h.eps_p += d_eps;
+          if (!mat.temperature_from_energy) h.T += mat.plastic_heating(y, d_eps, rho);
+        }
+        dev_power += 0.5 * ((s_old + h.s).cwiseProduct(D)).sum() * dV[q];
+      }
+
+    // element: bulk viscosity, energy (trapezoidal in p, one predictor), EOS
+    double q_visc = 0;
+    if (div < 0 && dt > 0)
+      q_visc = rho * l * (opt_.q_quadratic * opt_.q_quadratic * l * div * div - opt_.q_linear * c_[c] * div);
+    try {
+      if (dt > 0) {
+        const double dvol = volume - volume_[c];
+        const double e0 = e_[c], p0 = p_[c];
+        const double e_pred = e0 + (dev_power * dt - (p0 + q_visc) * dvol) / mass_[c];
+        const double p_pred = mat.eos->evaluate(rho, e_pred).p;
+        e_[c] = e0 + (dev_power * dt - (0.5 * (p0 + p_pred) + q_visc) * dvol) / mass_[c];
+      }
+      const auto st = mat.eos->evaluate(rho, e_[c]);
+      p_[c] = st.p;
+      c_[c] = st.c;
+    } catch (const materials::NonPhysicalState&) {
+      first_bad = std::min(first_bad, c);
+      continue;
+    }
+    volume_[c] = volume;
+    rho_[c] = rho;
+    q_[c] = q_visc;
+    length_[c] = l;
+    trace_d_[c] = div;
+    jac_ratio_[c] = det_lo / det_hi;
+    const double c_l = std::sqrt(c_[c] * c_[c] + 4.0 * G / (3.0 * rho));
+    const double qv = div < 0 ? opt_.q_linear * c_[c] + opt_.q_quadratic * opt_.q_quadratic * l * (-div) : 0.0;
+    dt_cell_[c] = l / (qv + std::sqrt(qv * qv + c_l * c_l));
+
+    // internal forces f_a = -int sigma grad N_a dV, the pressure constant over the element
+    auto& f = cell_force_[c];
+    for (int a = 0; a < nodes_per_cell; ++a) f[a] = Vec<dim>::Zero();
+    const double pq = p_[c] + q_visc;
+    for (int q = 0; q < qpoints_per_cell; ++q) {
+      MatD sigma = block<dim>(history(std::size_t(c), q).s);
+      sigma.diagonal().array() -= pq;
+      for (int a = 0; a < nodes_per_cell; ++a) f[a] -= dV[q] * (sigma * grad[q][a]);
+    }
+  }
+  if (first_bad != std::numeric_limits<long>::max()) {
+    std::ostringstream msg;
+    Vec<dim> centre = Vec<dim>::Zero();
+    for (int a = 0; a < nodes_per_cell; ++a) centre += x_[cell_nodes_[first_bad][a]] / nodes_per_cell;
+    msg << "element " << first_bad << " (centre " << centre.transpose()
+        << ") inverted (non-positive Jacobian) or reached a non-physical state";
+    throw ElementError(msg.str(), first_bad);
+  }
+  // nodal sums in a fixed order: the same for any number of threads
+#pragma omp parallel for schedule(static)
+  for (long k = 0; k < long(x_.size()); ++k) {
+    Vec<dim> f = Vec<dim>::Zero();
+    for (const auto& [c, a] : node_cells_[k]) f += cell_force_[c][a];
+    a_[k] = m_[k] > 0 ? Vec<dim>(f / m_[k]) : Vec<dim>::Zero();
+  }
+}
+
+template <int dim>
+void Solid<dim>::apply_walls(double dt) {
+  // frictionless: a node whose drift would cross the wall loses just the normal velocity that
+  // would take it through, and lands on the plane; it may leave the wall again
+  for (const auto& w : walls_)
+    for (std::size_t k = 0; k < x_.size(); ++k) {
+      const double gap = (x_[k] + dt * v_[k] - w.point).dot(w.normal);
+      if (gap < 0) v_[k] -= (gap / dt) * w.normal;
+    }
+}
+
+template <int dim>
+void Solid<dim>::advance(double dt) {
+  const double hdt = 0.5 * dt;
+  const long n = long(x_.size());
+#pragma omp parallel for schedule(static)
+  for (long k = 0; k < n; ++k) v_[k] += hdt * a_[k];
+  apply_walls(dt);
+  v_mid_ = v_;
+#pragma omp parallel for schedule(static)
+  for (long k = 0; k < n; ++k) x_[k] += dt * v_[k];
+  compute_forces(dt);
+#pragma omp parallel for schedule(static)
+  for (long k = 0; k < n; ++k) v_[k] += hdt * a_[k];
+  ++steps_;
+}
+
+template <int dim>
+void Solid<dim>::move_nodes(const std::vector<Vec<dim>>& velocity, double dt) {
+  if (velocity.size() != x_.size()) throw std::invalid_argument("move_nodes: one velocity per node");
+  v_ = velocity;
+  v_mid_ = v_;
+  for (std::size_t k = 0; k < x_.size(); ++k) x_[k] += dt * v_[k];
+  compute_forces(dt);
+  ++steps_;
+}
+
+template <int dim>
+StepVote Solid<dim>::stable_time_step() const {
+  StepVote vote{std::numeric_limits<double>::infinity(), "none", -1};
+  for (std::size_t c = 0; c < dt_cell_.size(); ++c)
+    if (opt_.cfl * dt_cell_[c] < vote.dt) vote = {opt_.cfl * dt_cell_[c], "element CFL", long(c)};
+  return vote;
+}
+
+template <int dim>
+FemTotals<dim> Solid<dim>::totals() const {
+  FemTotals<dim> t;
+  for (std::size_t k = 0; k < x_.size(); ++k) {
+    t.mass += m_[k];
+    t.momentum += m_[k] * v_[k];
+    t.momentum_scale += m_[k] * v_[k].norm();
+    // the leapfrog's own kinetic energy, 1/2 m v^{n-1/2} . v^{n+1/2} with v^{n+1/2} = 2 v^n - v^{n-1/2}
+    // (Hairer, Lubich & Wanner's modified energy; exactly conserved with U for linear elasticity,
+    // where 1/2 m |v^n|^2 is not: it counts the front's high-frequency ringing at O((omega dt)^2))
+    const Vec<dim>& vm = v_mid_.empty() ? v_[k] : v_mid_[k];
+    t.kinetic += 0.5 * m_[k] * vm.dot(2.0 * v_[k] - vm);
+  }
+  for (std::size_t c = 0; c < mass_.size(); ++c) t.internal += mass_[c] * e_[c];
+  return t;
+}
+
+template <int dim>
+void Solid<dim>::check_finite() const {
+  for (std::size_t c = 0; c < cell_nodes_.size(); ++c) {
+    bool ok = std::isfinite(e_[c]) && std::isfinite(p_[c]) && rho_[c] > 0;
+    for (int a = 0; a < nodes_per_cell && ok; ++a)
+      ok = x_[cell_nodes_[c][a]].allFinite() && v_[cell_nodes_[c][a]].allFinite();
+    for (int q = 0; q < qpoints_per_cell && ok; ++q) ok = history(c, q).s.allFinite();
+    if (!ok)
+      throw ElementError("non-finite state in element " + std::to_string(c) + " (rho = " +
+                             std::to_string(rho_[c]) + ", e = " + std::to_string(e_[c]) + ")",
+                         long(c));
+  }
+}
+
+template <int dim>
+Mat3 Solid<dim>::mean_deviatoric_stress(std::size_t c) const {
+  Mat3 s = Mat3::Zero();
+  for (int q = 0; q < qpoints_per_cell; ++q) s += history(c, q).s / qpoints_per_cell;
+  return s;
+}
+
+template <int dim>
+double Solid<dim>::mean_plastic_strain(std::size_t c) const {
+  double e = 0;
+  for (int q = 0; q < qpoints_per_cell; ++q) e += history(c, q).eps_p / qpoints_per_cell;
+  return e;
+}
+
+template <int dim>
+double Solid<dim>::mean_temperature(std::size_t c) const {
+  double t = 0;
+  for (int q = 0; q < qpoints_per_cell; ++q) t += history(c, q).T / qpoints_per_cell;
+  return t;
+}
+
+template <int dim>
+void Solid<dim>::write_vtu(const std::string& path, double time, long step) {
+  // the mesh takes the nodes' present positions (the triangulation is only geometry for DataOut)
+  for (const auto& cell : tria_.active_cell_iterators())
+    for (unsigned a = 0; a < nodes_per_cell; ++a) cell->vertex(a) = to_point<dim>(x_[cell->vertex_index(a)]);
+
+  dealii::Vector<double> velocity(dof_handler_.n_dofs());
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    for (unsigned a = 0; a < nodes_per_cell; ++a)
+      for (unsigned d = 0; d < dim; ++d) velocity[cell->vertex_dof_index(a, d)] = v_[cell->vertex_index(a)][d];
+
+  const std::size_t n = n_cells();
+  std::vector<std::pair<std::string, dealii::Vector<double>>> fields;
+  auto field = [&](const std::string& name, auto value) {
+    dealii::Vector<double> f(n);
+    for (std::size_t c = 0; c < n; ++c) f[c] = value(c);
+    fields.emplace_back(name, std::move(f));
+  };
+  field("pressure_Pa", [&](std::size_t c) { return p_[c]; });
+  field("density_kg_per_m3", [&](std::size_t c) { return rho_[c]; });
+  field("internal_energy_J_per_kg", [&](std::size_t c) { return e_[c]; });
+  field("von_mises_Pa", [&](std::size_t c) { return materials::von_mises(mean_deviatoric_stress(c)); });
+  field("plastic_strain", [&](std::size_t c) { return mean_plastic_strain(c); });
+  field("temperature_K", [&](std::size_t c) { return mean_temperature(c); });
+  field("jacobian_ratio", [&](std::size_t c) { return jac_ratio_[c]; });
+  field("time_step_ratio", [&](std::size_t c) { return time_step_ratio(c); });
+  field("material", [&](std::size_t c) { return double(cell_material(c)); });
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j)
+      field(std::string("stress_") + "xyz"[i] + "xyz"[j] + "_Pa", [&, i, j](std::size_t c) {
+        return mean_deviatoric_stress(c)(i, j) - (i == j ? p_[c] : 0.0);
+      });
+
+  dealii::DataOut<dim> out;
+  out.attach_dof_handler(dof_handler_);
+  const std::vector<std::string> names(dim, "velocity_m_per_s");
+  const std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation> kinds(
+      dim, dealii::DataComponentInterpretation::component_is_part_of_vector);
+  out.add_data_vector(velocity, names, dealii::DataOut<dim>::type_dof_data, kinds);
+  for (const auto& [name, f] : fields) out.add_data_vector(f, name, dealii::DataOut<dim>::type_cell_data);
+  out.build_patches();
+  out.set_flags(dealii::DataOutBase::VtkFlags(time, unsigned(step)));
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream file(tmp);
+    out.write_vtu(file);
+    if (!file) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+template class Solid<2>;
+template class Solid<3>;
+
+} // namespace fem

@@ -1,0 +1,191 @@
+/**
+ * @file fem/solid.h
+ * @brief Explicit updated-Lagrangian finite-element solid on a deal.II mesh: FE_Q(1)^dim, lumped
+ *        mass, leapfrog (central-difference) steps, stress from the same materials/ code as the
+ *        particles.
+ *
+ * The element is the mean-dilatation ("selective-reduced") Q1: the deviatoric stress lives at the
+ * 2^dim Gauss points; pressure, density and internal energy are one per element, from the element's
+ * volume (rho = m_e / V_e) and its mean dilatation rate. Full integration of the deviatoric part has
+ * no hourglass modes; the constant pressure removes the volumetric locking of plastic (isochoric)
+ * flow. A linear + quadratic bulk viscosity q spreads shocks over a few elements.
+ *
+ * Per step (kick–drift–kick, as the particles): v += dt/2 a; walls; x += dt v; then per element, with
+ * L = sum_a v_a (x) grad N_a at each Gauss point of the moved mesh: the Jaumann increment with radial
+ * return at each Gauss point, the element's volume, density, energy (trapezoidal in p) and EOS
+ * pressure, and the internal forces f_a = -int sigma grad N_a dV; a = f / m; v += dt/2 a.
+ */
+#pragma once
+
+#include "materials/material.h"
+#include "materials/tensor.h"
+
+#include <deal.II/base/quadrature_point_data.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/grid/tria.h>
+
+#include <Eigen/Core>
+
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace fem {
+
+template <int dim>
+using Vec = Eigen::Matrix<double, dim, 1>;
+using materials::Mat3;
+
+/// Numerical options of the FE solid.
+struct FemOptions {
+  double cfl = 0.5;         ///< fraction of the element stable time step
+  double q_linear = 0.06;   ///< bulk viscosity, linear coefficient (LS-DYNA's Q2)
+  double q_quadratic = 1.5; ///< bulk viscosity, quadratic coefficient (LS-DYNA's Q1)
+};
+
+/// A rigid frictionless wall: the half-space (x - point) . normal < 0 is solid.
+template <int dim>
+struct Wall {
+  Vec<dim> point;
+  Vec<dim> normal;
+};
+
+/// What the cells of one material id are made of, and how they start.
+template <int dim>
+struct Part {
+  int material = 0;
+  Vec<dim> velocity = Vec<dim>::Zero();
+  double internal_energy = 0;
+};
+
+/// History of a Gauss point (deal.II CellDataStorage).
+struct QuadraturePointHistory {
+  Mat3 s = Mat3::Zero(); ///< deviatoric Cauchy stress [Pa]
+  double eps_p = 0;      ///< equivalent plastic strain
+  double T = 0;          ///< temperature [K]
+};
+
+/// An element that turned inside out (or a non-finite state), with the element's index.
+class ElementError : public std::runtime_error {
+public:
+  ElementError(const std::string& what, long element) : std::runtime_error(what), element_(element) {}
+  long element() const { return element_; }
+
+private:
+  long element_;
+};
+
+/// The step a part allows, why, and the element that limits it.
+struct StepVote {
+  double dt;
+  std::string reason;
+  long index;
+};
+
+template <int dim>
+struct FemTotals {
+  double mass = 0, kinetic = 0, internal = 0;
+  Vec<dim> momentum = Vec<dim>::Zero();
+  double momentum_scale = 0;
+  double total() const { return kinetic + internal; }
+};
+
+template <int dim>
+class Solid {
+public:
+  static constexpr int nodes_per_cell = 1 << dim;
+  static constexpr int qpoints_per_cell = 1 << dim;
+
+  Solid(std::vector<materials::Material> materials, FemOptions options, std::vector<Wall<dim>> walls);
+
+  /// The mesh to fill (GridGenerator, GridIn) before setup(); cell material ids index `parts`.
+  dealii::Triangulation<dim>& triangulation() { return tria_; }
+
+  /// Nodes, lumped masses, element state and Gauss-point history for the mesh as it is now.
+  void setup(const std::vector<Part<dim>>& parts);
+
+  /// Forces and stable step of the initial state (call once before the first advance()).
+  void initialise();
+
+  StepVote stable_time_step() const;
+  void advance(double dt);
+  /// Prescribed motion over dt with these nodal velocities (no kicks, no walls), then the element
+  /// update and forces as in advance(): for tests and driven boundaries.
+  void move_nodes(const std::vector<Vec<dim>>& velocity, double dt);
+
+  FemTotals<dim> totals() const;
+  /// Throws ElementError for the first element with a non-finite state.
+  void check_finite() const;
+
+  std::size_t n_nodes() const { return x_.size(); }
+  std::size_t n_cells() const { return cell_nodes_.size(); }
+  long steps() const { return steps_; }
+  const std::vector<Vec<dim>>& positions() const { return x_; }
+  const std::vector<Vec<dim>>& velocities() const { return v_; }
+  const std::vector<Vec<dim>>& accelerations() const { return a_; }
+  const std::vector<double>& nodal_masses() const { return m_; }
+  const std::array<int, nodes_per_cell>& cell_nodes(std::size_t c) const { return cell_nodes_[c]; }
+  const QuadraturePointHistory& qp_history(std::size_t c, int q) const { return history(c, q); }
+  QuadraturePointHistory& qp_history(std::size_t c, int q) { return history(c, q); }
+  const std::vector<materials::Material>& materials() const { return materials_; }
+
+  // per element, for output and for the coupling
+  int cell_material(std::size_t c) const { return parts_[part_[c]].material; }
+  double cell_mass(std::size_t c) const { return mass_[c]; }
+  double density(std::size_t c) const { return rho_[c]; }
+  double pressure(std::size_t c) const { return p_[c]; }
+  double internal_energy(std::size_t c) const { return e_[c]; }
+  /// Element averages of the Gauss-point history.
+  Mat3 mean_deviatoric_stress(std::size_t c) const;
+  double mean_plastic_strain(std::size_t c) const;
+  double mean_temperature(std::size_t c) const;
+  /// Distortion measures: min / max det J over the Gauss points, and dt_e / dt_e(t = 0).
+  double jacobian_ratio(std::size_t c) const { return jac_ratio_[c]; }
+  double time_step_ratio(std::size_t c) const { return dt_cell_[c] / dt_cell0_[c]; }
+
+  /// Write the mesh as it is now to `path` (VTU, deal.II DataOut), atomically.
+  void write_vtu(const std::string& path, double time, long step);
+
+private:
+  /// Per element: kinematics, stress update, EOS, element forces; then nodal sums. `dt` is the
+  /// step just taken (0 for the initial state: no increments, forces of the present stress).
+  void compute_forces(double dt);
+  void apply_walls(double dt);
+  /// The Gauss-point history of cell c (CellDataStorage).
+  QuadraturePointHistory& history(std::size_t c, int q) const { return *qp_[c * qpoints_per_cell + q]; }
+
+  std::vector<materials::Material> materials_;
+  FemOptions opt_;
+  std::vector<Wall<dim>> walls_;
+  std::vector<Part<dim>> parts_;
+
+  dealii::Triangulation<dim> tria_;
+  dealii::FESystem<dim> fe_;
+  dealii::DoFHandler<dim> dof_handler_;
+  dealii::CellDataStorage<typename dealii::Triangulation<dim>::cell_iterator, QuadraturePointHistory>
+      qp_data_;
+
+  // reference element: shape gradients and values at the Gauss points, weights
+  std::array<std::array<Vec<dim>, nodes_per_cell>, qpoints_per_cell> ref_grad_;
+  std::array<std::array<double, nodes_per_cell>, qpoints_per_cell> ref_value_;
+  std::array<double, qpoints_per_cell> ref_weight_;
+
+  // nodes (the mesh's vertices)
+  std::vector<Vec<dim>> x_, v_, a_;
+  std::vector<Vec<dim>> v_mid_; ///< v^{n-1/2} of the last step (after the walls), for the energy
+  std::vector<double> m_;
+  std::vector<std::vector<std::pair<int, int>>> node_cells_; ///< (cell, local node) touching a node
+
+  // elements
+  std::vector<std::array<int, nodes_per_cell>> cell_nodes_;
+  std::vector<int> part_;
+  std::vector<double> mass_, volume_, rho_, e_, p_, c_, q_, length_, trace_d_, jac_ratio_;
+  std::vector<double> dt_cell_, dt_cell0_;
+  std::vector<QuadraturePointHistory*> qp_;
+  std::vector<std::array<Vec<dim>, nodes_per_cell>> cell_force_;
+  long steps_ = 0;
+};
+
+} // namespace fem
