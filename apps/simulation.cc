@@ -4,6 +4,8 @@
  */
 #include "apps/simulation.h"
 
+#include "apps/fem_simulation.h"
+
 #include "io/checkpoint.h"
 #include "io/output.h"
 #include "io/progress.h"
@@ -169,6 +171,19 @@ void Simulation<dim>::run() {
 }
 
 io::RunSummary run_scene(const problems::Scene& scene, const std::string& effective_prm) {
+  if (scene.method == problems::Method::fem) {
+    if (scene.dim == 2) {
+      FemSimulation<2> sim(scene, effective_prm);
+      sim.run();
+      return sim.summary();
+    }
+    if (scene.dim == 3) {
+      FemSimulation<3> sim(scene, effective_prm);
+      sim.run();
+      return sim.summary();
+    }
+    throw std::invalid_argument(scene.file + ": Method = fem needs Dimension = 2 or 3");
+  }
   switch (scene.dim) {
   case 1: {
     Simulation<1> sim(scene, effective_prm);

@@ -17,6 +17,7 @@
  */
 #pragma once
 
+#include "fem/options.h"
 #include "materials/material.h"
 #include "materials/tensor.h"
 
@@ -37,13 +38,6 @@ namespace fem {
 template <int dim>
 using Vec = Eigen::Matrix<double, dim, 1>;
 using materials::Mat3;
-
-/// Numerical options of the FE solid.
-struct FemOptions {
-  double cfl = 0.5;         ///< fraction of the element stable time step
-  double q_linear = 0.06;   ///< bulk viscosity, linear coefficient (LS-DYNA's Q2)
-  double q_quadratic = 1.5; ///< bulk viscosity, quadratic coefficient (LS-DYNA's Q1)
-};
 
 /// A rigid frictionless wall: the half-space (x - point) . normal < 0 is solid.
 template <int dim>

@@ -21,7 +21,7 @@ namespace Patterns = dealii::Patterns;
 
 namespace {
 
-const char* method_names = "sph|asph";
+const char* method_names = "sph|asph|fem";
 const char* eos_names = "mie_gruneisen|tillotson|ideal_gas|stiffened_gas|linear";
 const char* strength_names = "none|elastic_perfectly_plastic|johnson_cook";
 
@@ -98,7 +98,8 @@ void declare_material(ParameterHandler& ph) {
 }
 
 void declare_body(ParameterHandler& ph) {
-  ph.declare_entry("Shape", "block", Patterns::Selection("block|disc_rings"));
+  ph.declare_entry("Shape", "block", Patterns::Selection("block|disc_rings|cylinder"),
+                   "cylinder: 3D, FE only, axis along y");
   ph.declare_entry("Material", "1", Patterns::Integer(1, 16), "1-based material number");
   ph.declare_entry("Lower corner", "0, 0", doubles(), "block: corner [m]");
   ph.declare_entry("Size", "1, 1", doubles(), "block: edge lengths [m]");
@@ -107,6 +108,10 @@ void declare_body(ParameterHandler& ph) {
   ph.declare_entry("Centre", "0, 0", doubles(), "disc: centre [m]");
   ph.declare_entry("Radius", "0", Patterns::Double(0), "disc: radius [m]");
   ph.declare_entry("Spacing", "0", Patterns::Double(0), "disc: ring spacing [m]");
+  ph.declare_entry("Length", "0", Patterns::Double(0), "cylinder: length along y [m]; Centre is its lower end");
+  ph.declare_entry("Elements", "10, 10", Patterns::List(Patterns::Integer(1, 100000), 1, 3, ","),
+                   "FE: block: elements along each axis; cylinder: axial subdivisions");
+  ph.declare_entry("Refinements", "0", Patterns::Integer(0, 6), "FE: global refinements of the mesh");
   ph.declare_entry("Velocity", "0, 0", doubles(), "initial velocity [m/s]");
   ph.declare_entry("Specific internal energy", "0", Patterns::Double(), "[J/kg]");
 }
@@ -132,6 +137,11 @@ void declare_all(ParameterHandler& ph, const Counts& n) {
                    "stop (exit 3) if the stable step falls below this fraction of the first; 0: off");
   ph.declare_entry("Maximum particles", "50000000", Patterns::Integer(1),
                    "refuse a scene whose bodies make more particles than this (memory guard)");
+  ph.leave_subsection();
+  ph.enter_subsection("FEM");
+  ph.declare_entry("Linear viscosity", "0.06", Patterns::Double(0, 10),
+                   "bulk viscosity q = rho l (C_q^2 l tr(D)^2 - C_l c tr(D)) in compression: C_l");
+  ph.declare_entry("Quadratic viscosity", "1.5", Patterns::Double(0, 10), "the same: C_q");
   ph.leave_subsection();
   ph.enter_subsection("Output");
   ph.declare_entry("Directory", "", Patterns::Anything(),
@@ -237,7 +247,8 @@ std::vector<int> get_ints(ParameterHandler& ph, const std::string& key) {
 
 class Reader {
 public:
-  Reader(ParameterHandler& ph, std::string file) : ph_(ph), file_(std::move(file)) {}
+  Reader(ParameterHandler& ph, std::string file, problems::Method method)
+      : ph_(ph), file_(std::move(file)), method_(method) {}
 
   void require_length(const std::string& section, const std::string& key, std::size_t got,
                       int dim) const {
@@ -334,8 +345,12 @@ public:
     problems::BodySpec b;
     const std::string sec = "Body " + std::to_string(k);
     ph_.enter_subsection(sec);
-    b.shape = ph_.get("Shape") == "block" ? problems::BodySpec::Shape::block
-                                          : problems::BodySpec::Shape::disc_rings;
+    const std::string shape = ph_.get("Shape");
+    b.shape = shape == "block"        ? problems::BodySpec::Shape::block
+              : shape == "disc_rings" ? problems::BodySpec::Shape::disc_rings
+                                      : problems::BodySpec::Shape::cylinder;
+    b.elements = get_ints(ph_, "Elements");
+    b.refinements = int(ph_.get_integer("Refinements"));
     b.material = ph_.get_integer("Material") - 1;
     if (b.material >= n_materials)
       throw ParameterError(file_ + ": " + sec + "/Material = " + std::to_string(b.material + 1) +
@@ -352,6 +367,18 @@ public:
       require_length(sec, "Particles", b.counts.size(), dim);
       for (double s : b.size)
         if (!(s > 0)) throw ParameterError(file_ + ": " + sec + "/Size must be positive");
+      if (method_ == problems::Method::fem) require_length(sec, "Elements", b.elements.size(), dim);
+    } else if (b.shape == problems::BodySpec::Shape::cylinder) {
+      if (dim != 3 || method_ != problems::Method::fem)
+        throw ParameterError(file_ + ": " + sec + "/Shape = cylinder needs Dimension = 3 and Method = fem");
+      b.centre = get_doubles(ph_, "Centre");
+      require_length(sec, "Centre", b.centre.size(), dim);
+      b.radius = ph_.get_double("Radius");
+      b.length = ph_.get_double("Length");
+      if (!(b.radius > 0) || !(b.length > 0))
+        throw ParameterError(file_ + ": " + sec + "/Radius and Length must be positive");
+      if (b.elements.size() != 1)
+        throw ParameterError(file_ + ": " + sec + "/Elements of a cylinder is one number (axial subdivisions)");
     } else {
       if (dim != 2) throw ParameterError(file_ + ": " + sec + "/Shape = disc_rings needs Dimension = 2");
       b.centre = get_doubles(ph_, "Centre");
@@ -384,6 +411,7 @@ public:
 private:
   ParameterHandler& ph_;
   std::string file_;
+  problems::Method method_;
 };
 
 } // namespace
@@ -417,7 +445,10 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   sc.name = ph.get("Scene");
   sc.variant = ph.get("Variant");
   sc.dim = int(ph.get_integer("Dimension"));
-  sc.method = ph.get("Method") == "asph" ? problems::Method::asph : problems::Method::sph;
+  const std::string method = ph.get("Method");
+  sc.method = method == "asph" ? problems::Method::asph
+              : method == "fem" ? problems::Method::fem
+                                : problems::Method::sph;
   sc.sph.asph = sc.method == problems::Method::asph;
 
   ph.enter_subsection("Time");
@@ -456,14 +487,23 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   sc.sph.limits.max_anisotropy = ph.get_double("Maximum anisotropy");
   ph.leave_subsection();
 
-  Reader reader(ph, file);
+  ph.enter_subsection("FEM");
+  sc.fem.cfl = sc.sph.cfl;
+  sc.fem.q_linear = ph.get_double("Linear viscosity");
+  sc.fem.q_quadratic = ph.get_double("Quadratic viscosity");
+  ph.leave_subsection();
+
+  Reader reader(ph, file, sc.method);
   for (int k = 1; k <= n.materials; ++k) sc.materials.push_back(reader.material(k));
   for (int k = 1; k <= n.bodies; ++k) sc.bodies.push_back(reader.body(k, sc.dim, n.materials));
   for (int k = 1; k <= n.walls; ++k) sc.walls.push_back(reader.wall(k, sc.dim));
   double particles = 0;
   for (const auto& b : sc.bodies) {
     double count = 1;
-    if (b.shape == problems::BodySpec::Shape::block)
+    if (sc.method == problems::Method::fem) {
+      for (int c : b.elements) count *= c;
+      count *= std::pow(2.0, sc.dim * b.refinements) * (b.shape == problems::BodySpec::Shape::cylinder ? 5 : 1);
+    } else if (b.shape == problems::BodySpec::Shape::block)
       for (int c : b.counts) count *= c;
     else
       count = M_PI * (b.radius / b.spacing) * (b.radius / b.spacing);

@@ -23,6 +23,11 @@ std::string to_json(const RunSummary& s) {
               {"threads", s.threads},
               {"particles", s.particles},
               {"pair_interactions_per_s", s.pair_interactions_per_s}};
+  if (s.elements > 0) {
+    j["run"]["elements"] = s.elements;
+    j["run"]["nodes"] = s.nodes;
+    j["run"]["element_updates_per_s"] = s.element_updates_per_s;
+  }
   j["conservation"] = {
       {"mass_rel", s.mass_rel}, {"momentum_rel", s.momentum_rel}, {"energy_rel", s.energy_rel}};
   nlohmann::ordered_json obs = nlohmann::ordered_json::object();

@@ -18,6 +18,8 @@ struct RunSummary {
   int threads = 1;
   std::size_t particles = 0;
   double pair_interactions_per_s = 0;
+  std::size_t elements = 0, nodes = 0; ///< FE scenes
+  double element_updates_per_s = 0;
   double mass_rel = 0, momentum_rel = 0, energy_rel = 0;
   std::string status = "completed"; ///< or the error that stopped the run
   problems::Observables observables;

@@ -16,6 +16,8 @@ std::string to_string(Method m) {
     return "sph";
   case Method::asph:
     return "asph";
+  case Method::fem:
+    return "fem";
   }
   return "unknown";
 }

@@ -7,6 +7,7 @@
  */
 #pragma once
 
+#include "fem/options.h"
 #include "materials/material.h"
 #include "sph/particle_system.h"
 
@@ -15,11 +16,11 @@
 
 namespace problems {
 
-enum class Method { sph, asph };
+enum class Method { sph, asph, fem };
 
 /// A body of particles on a lattice.
 struct BodySpec {
-  enum class Shape { block, disc_rings } shape = Shape::block;
+  enum class Shape { block, disc_rings, cylinder } shape = Shape::block;
   int material = 0;
   std::vector<double> lower_corner; ///< block: corner with the smallest coordinates [m]
   std::vector<double> size;         ///< block: edge lengths [m]
@@ -27,6 +28,9 @@ struct BodySpec {
   std::vector<double> centre;       ///< disc: centre [m]
   double radius = 0;                ///< disc: radius [m]
   double spacing = 0;               ///< disc: ring spacing [m]
+  double length = 0;                ///< cylinder: length along y [m] (centre: of its lower end)
+  std::vector<int> elements;        ///< FE: elements per axis (block), axial subdivisions (cylinder)
+  int refinements = 0;              ///< FE: global refinements of that mesh
   std::vector<double> velocity;     ///< initial velocity [m/s]
   double internal_energy = 0;       ///< initial specific internal energy [J/kg]
 };
@@ -50,6 +54,7 @@ struct Scene {
   long max_particles = 0;      ///< refuse scenes with more particles (memory guard)
   double smoothing_factor = 1.2; ///< h = factor x particle spacing
   sph::SphOptions sph;
+  fem::FemOptions fem;
 
   std::vector<materials::Material> materials;
   std::vector<BodySpec> bodies;

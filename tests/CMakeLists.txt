@@ -26,7 +26,7 @@ set_tests_properties(cli_checks PROPERTIES LABELS unit)
 
 # regression: the paper's scenes, run by the real executable, then checked
 set(IMPACT_TEST_OUTPUT ${PROJECT_BINARY_DIR}/test-output)
-foreach(variant sph asph)
+foreach(variant sph asph fem)
   add_test(NAME run_taylor_plate_${variant}
            COMMAND impact run ${PROJECT_SOURCE_DIR}/problems/taylor_plate/${variant}.prm
                    --output ${IMPACT_TEST_OUTPUT}/taylor_plate_${variant} --quiet)
@@ -47,6 +47,9 @@ set_tests_properties(regression_taylor_plate_sph PROPERTIES FIXTURES_REQUIRED ta
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
 add_test(NAME regression_plate_penetration_sph COMMAND regression_tests --gtest_filter=PlatePenetration.Sph*)
 set_tests_properties(regression_plate_penetration_sph PROPERTIES FIXTURES_REQUIRED plate_penetration_sph
+                     ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
+add_test(NAME regression_taylor_plate_fem COMMAND regression_tests --gtest_filter=TaylorPlate.Fem*)
+set_tests_properties(regression_taylor_plate_fem PROPERTIES FIXTURES_REQUIRED taylor_plate_fem
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
 add_test(NAME regression_taylor_plate_asph COMMAND regression_tests --gtest_filter=TaylorPlate.Asph*)
 set_tests_properties(regression_taylor_plate_asph PROPERTIES FIXTURES_REQUIRED taylor_plate_asph

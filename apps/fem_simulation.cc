@@ -1,0 +1,212 @@
+/**
+ * @file apps/fem_simulation.cc
+ * @brief The FE run loop (see fem_simulation.h).
+ */
+#include "apps/fem_simulation.h"
+
+#include "apps/simulation.h"
+#include "io/output.h"
+#include "io/progress.h"
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+namespace app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The body's mesh: a subdivided block, or (3D) a cylinder along y, refined `refinements` times.
+template <int dim>
+void make_mesh(const problems::BodySpec& b, dealii::Triangulation<dim>& tria) {
+  using problems::BodySpec;
+  if (b.shape == BodySpec::Shape::block) {
+    dealii::Point<dim> lo, hi;
+    std::vector<unsigned> n(dim);
+    for (int d = 0; d < dim; ++d) {
+      lo[d] = b.lower_corner[d];
+      hi[d] = b.lower_corner[d] + b.size[d];
+      n[d] = unsigned(b.elements[d]);
+    }
+    dealii::GridGenerator::subdivided_hyper_rectangle(tria, n, lo, hi);
+    tria.refine_global(unsigned(b.refinements));
+  } else if (b.shape == BodySpec::Shape::cylinder) {
+    if constexpr (dim == 3) {
+      // deal.II's cylinder lies along x: refine on its manifold, then turn it onto y
+      dealii::GridGenerator::subdivided_cylinder(tria, unsigned(b.elements[0]), b.radius, 0.5 * b.length);
+      tria.refine_global(unsigned(b.refinements));
+      tria.set_all_manifold_ids(dealii::numbers::flat_manifold_id);
+      tria.reset_all_manifolds();
+      dealii::GridTools::rotate(dealii::Tensor<1, 3>({0.0, 0.0, 1.0}), 0.5 * M_PI, tria);
+      dealii::GridTools::shift(dealii::Tensor<1, 3>({b.centre[0], b.centre[1] + 0.5 * b.length, b.centre[2]}), tria);
+    }
+  } else {
+    throw std::invalid_argument("an FE body must be a block or a cylinder, not disc_rings");
+  }
+}
+
+} // namespace
+
+template <int dim>
+FemSimulation<dim>::FemSimulation(const problems::Scene& scene, std::string effective_prm)
+    : scene_(scene), effective_prm_(std::move(effective_prm)) {
+  std::vector<fem::Wall<dim>> walls;
+  for (const auto& w : scene_.walls) {
+    fem::Wall<dim> wall;
+    for (int d = 0; d < dim; ++d) {
+      wall.point[d] = w.point[d];
+      wall.normal[d] = w.normal[d];
+    }
+    walls.push_back(wall);
+  }
+  if (scene_.bodies.size() != 1)
+    throw std::invalid_argument("an FE scene has one body for now (" + std::to_string(scene_.bodies.size()) +
+                                " given): meshes of several bodies are not merged yet");
+  solid_ = std::make_unique<fem::Solid<dim>>(scene_.materials, scene_.fem, walls);
+  const auto& b = scene_.bodies[0];
+  make_mesh<dim>(b, solid_->triangulation());
+  for (const auto& cell : solid_->triangulation().active_cell_iterators()) cell->set_material_id(0);
+  fem::Part<dim> part;
+  part.material = b.material;
+  for (int d = 0; d < dim; ++d) part.velocity[d] = b.velocity[d];
+  part.internal_energy = b.internal_energy;
+  solid_->setup({part});
+}
+
+template <int dim>
+problems::Observables measure_fem(const problems::Scene& scene, const fem::Solid<dim>& solid) {
+  Eigen::Matrix<double, dim, 1> lo = solid.positions()[0], hi = lo;
+  for (const auto& x : solid.positions()) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  problems::Observables obs{{"final_height_m", hi[1] - lo[1]}, {"final_width_m", hi[0] - lo[0]}};
+  if constexpr (dim == 3) {
+    const auto& c = scene.bodies[0].centre;
+    double r = 0;
+    for (const auto& x : solid.positions()) r = std::max(r, std::hypot(x[0] - c[0], x[2] - c[2]));
+    obs.emplace_back("final_diameter_m", 2 * r);
+  }
+  return obs;
+}
+
+template <int dim>
+void FemSimulation<dim>::fill_summary(long steps, double t, double wall_s) {
+  const auto now = solid_->totals();
+  summary_.scene = scene_.name;
+  summary_.variant = scene_.variant;
+  summary_.method = problems::to_string(scene_.method);
+  summary_.dim = dim;
+  summary_.steps = steps;
+  summary_.end_time = t;
+  summary_.wall_s = wall_s;
+  summary_.threads = omp_get_max_threads();
+  summary_.elements = solid_->n_cells();
+  summary_.nodes = solid_->n_nodes();
+  summary_.element_updates_per_s = wall_s > 0 ? double(steps) * double(solid_->n_cells()) / wall_s : 0.0;
+  summary_.mass_rel = std::abs(now.mass - initial_.mass) / initial_.mass;
+  // the walls take momentum; relative to sum m |v| as for the particles
+  summary_.momentum_rel = initial_.momentum_scale > 0
+                              ? (now.momentum - initial_.momentum).norm() / initial_.momentum_scale
+                              : 0.0;
+  const double e0 = std::abs(initial_.total());
+  summary_.energy_rel = e0 > 0 ? std::abs(now.total() - initial_.total()) / e0 : 0.0;
+  summary_.observables = measure_fem<dim>(scene_, *solid_);
+}
+
+template <int dim>
+void FemSimulation<dim>::run() {
+  if (scene_.threads > 0) omp_set_num_threads(scene_.threads);
+  fs::create_directories(fs::path(scene_.output_dir) / "frames");
+  if (!effective_prm_.empty())
+    io::write_atomically((fs::path(scene_.output_dir) / "parameters.prm").string(), effective_prm_);
+  const std::string summary_path = (fs::path(scene_.output_dir) / "summary.json").string();
+  const std::string base = scene_.name + (scene_.variant.empty() ? "" : "_" + scene_.variant);
+  const auto start = std::chrono::steady_clock::now();
+  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  io::Progress progress(scene_.quiet, scene_.end_time);
+
+  double t = 0;
+  long step = 0, last_frame = -1;
+  std::vector<std::pair<double, std::string>> records;
+  std::ostringstream history;
+  history << "t_s";
+  for (int d = 0; d < dim; ++d) history << ",v" << "xyz"[d] << "_m_per_s";
+  history << ",kinetic_J,internal_J\n";
+  auto frame = [&] {
+    if (last_frame == step) return;
+    last_frame = step;
+    const auto tot = solid_->totals();
+    Eigen::Matrix<double, dim, 1> v = tot.momentum / tot.mass;
+    history << t;
+    for (int d = 0; d < dim; ++d) history << "," << v[d];
+    history << "," << tot.kinetic << "," << tot.internal << "\n";
+    io::write_atomically((fs::path(scene_.output_dir) / "history.csv").string(), history.str());
+    if (!scene_.write_frames) return;
+    std::ostringstream name;
+    name << "frames/mesh_" << std::setw(6) << std::setfill('0') << records.size() << ".vtu";
+    solid_->write_vtu((fs::path(scene_.output_dir) / name.str()).string(), t, step);
+    records.emplace_back(t, name.str());
+    std::ostringstream pvd;
+    dealii::DataOutBase::write_pvd_record(pvd, records);
+    io::write_atomically((fs::path(scene_.output_dir) / (base + ".pvd")).string(), pvd.str());
+  };
+
+  solid_->initialise();
+  initial_ = solid_->totals();
+  frame();
+  fem::StepVote vote{0, "start", -1};
+  double dt_first = 0;
+  try {
+    solid_->check_finite();
+    while (t < scene_.end_time * (1 - 1e-12) && step < scene_.max_steps) {
+      vote = solid_->stable_time_step();
+      if (dt_first == 0) dt_first = vote.dt;
+      const double floor = std::max(scene_.min_dt, scene_.min_dt_fraction * dt_first);
+      if (!(vote.dt >= floor)) {
+        std::ostringstream msg;
+        msg << "the stable time step " << vote.dt << " s (" << vote.reason << " at element " << vote.index
+            << ") fell below the floor " << floor << " s";
+        throw fem::ElementError(msg.str(), vote.index);
+      }
+      const double dt = std::min(vote.dt, scene_.end_time - t);
+      solid_->advance(dt);
+      t += dt;
+      ++step;
+      solid_->check_finite();
+      if (scene_.frame_interval > 0 && step % scene_.frame_interval == 0) frame();
+      progress.update(step, t, dt, vote.reason + " @" + std::to_string(vote.index), solid_->n_cells());
+    }
+  } catch (const fem::ElementError& e) {
+    progress.finish();
+    std::ostringstream msg;
+    msg << "step " << step + 1 << ", t = " << t << " s: " << e.what();
+    frame(); // the last state, for inspection (FE checkpoints are not written yet)
+    fill_summary(step, t, wall());
+    summary_.status = "error: " + msg.str();
+    io::write_summary(summary_path, summary_);
+    throw RunError(msg.str());
+  }
+  progress.update(step, t, vote.dt, vote.reason, solid_->n_cells(), true);
+  progress.finish();
+  frame();
+  fill_summary(step, t, wall());
+  io::write_summary(summary_path, summary_);
+}
+
+template class FemSimulation<2>;
+template class FemSimulation<3>;
+template problems::Observables measure_fem<2>(const problems::Scene&, const fem::Solid<2>&);
+template problems::Observables measure_fem<3>(const problems::Scene&, const fem::Solid<3>&);
+
+} // namespace app
