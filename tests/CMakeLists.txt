@@ -40,6 +40,12 @@ add_test(NAME run_plate_penetration_sph
 set_tests_properties(run_plate_penetration_sph PROPERTIES FIXTURES_SETUP plate_penetration_sph
                      LABELS regression TIMEOUT 600)
 
+add_test(NAME run_taylor_bar_3d_fem
+         COMMAND impact run ${PROJECT_SOURCE_DIR}/problems/taylor_bar_3d/fem.prm
+                 --output ${IMPACT_TEST_OUTPUT}/taylor_bar_3d_fem --quiet)
+set_tests_properties(run_taylor_bar_3d_fem PROPERTIES FIXTURES_SETUP taylor_bar_3d_fem
+                     LABELS regression TIMEOUT 600)
+
 add_executable(regression_tests test_regression.cc)
 target_link_libraries(regression_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 add_test(NAME regression_taylor_plate_sph COMMAND regression_tests --gtest_filter=TaylorPlate.Sph*)
@@ -79,6 +85,12 @@ if(PVBATCH AND XVFB_RUN)
                        FIXTURES_REQUIRED plate_penetration_sph LABELS regression TIMEOUT 300)
   set_tests_properties(paraview_taylor_plate_asph_ellipses PROPERTIES
                        FIXTURES_REQUIRED taylor_plate_asph LABELS regression TIMEOUT 300)
+  foreach(run taylor_plate_fem taylor_bar_3d_fem)
+    add_test(NAME paraview_${run}
+             COMMAND ${XVFB_RUN} -a -n 99 -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_mesh.py
+                     ${IMPACT_TEST_OUTPUT}/${run}/${run}.pvd ${IMPACT_TEST_OUTPUT}/${run}/final_mesh.png)
+    set_tests_properties(paraview_${run} PROPERTIES FIXTURES_REQUIRED ${run} LABELS regression TIMEOUT 300)
+  endforeach()
 endif()
 
 # the FE solid (deal.II)

@@ -24,7 +24,7 @@ def open_last_frame(pvd):
 
 
 def check_finite(data, names):
-    """Exit with a message naming the array and particle unless every named array is present and finite."""
+    """Exit with a message naming the array and point unless every named array is present and finite."""
     points = data.GetPointData()
     for name in names:
         array = points.GetArray(name)
@@ -33,7 +33,7 @@ def check_finite(data, names):
         for i in range(array.GetNumberOfTuples()):
             for c in range(array.GetNumberOfComponents()):
                 if not math.isfinite(array.GetComponent(i, c)):
-                    sys.exit("non-finite %s at particle %d" % (name, i))
+                    sys.exit("non-finite %s at point %d" % (name, i))
 
 
 def white_view(width, height):
