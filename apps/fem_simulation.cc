@@ -10,6 +10,7 @@
 
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/grid_tools.h>
 
 #include <omp.h>
@@ -17,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -50,8 +52,20 @@ void make_mesh(const problems::BodySpec& b, dealii::Triangulation<dim>& tria) {
       dealii::GridTools::rotate(dealii::Tensor<1, 3>({0.0, 0.0, 1.0}), 0.5 * M_PI, tria);
       dealii::GridTools::shift(dealii::Tensor<1, 3>({b.centre[0], b.centre[1] + 0.5 * b.length, b.centre[2]}), tria);
     }
+  } else if (b.shape == BodySpec::Shape::mesh_file) {
+    dealii::GridIn<dim> in;
+    in.attach_triangulation(tria);
+    std::ifstream file(b.mesh_file);
+    try {
+      in.read_msh(file);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(b.mesh_file + ": not a Gmsh mesh deal.II can read (" +
+                                  std::string(e.what()).substr(0, 200) + ")");
+    }
+    dealii::GridTools::scale(b.mesh_scale, tria);
+    tria.refine_global(unsigned(b.refinements));
   } else {
-    throw std::invalid_argument("an FE body must be a block or a cylinder, not disc_rings");
+    throw std::invalid_argument("an FE body must be a block, a cylinder or a mesh file, not disc_rings");
   }
 }
 

@@ -98,8 +98,8 @@ void declare_material(ParameterHandler& ph) {
 }
 
 void declare_body(ParameterHandler& ph) {
-  ph.declare_entry("Shape", "block", Patterns::Selection("block|disc_rings|cylinder"),
-                   "cylinder: 3D, FE only, axis along y");
+  ph.declare_entry("Shape", "block", Patterns::Selection("block|disc_rings|cylinder|mesh_file"),
+                   "cylinder: 3D, FE only, axis along y; mesh_file: FE only, a Gmsh file");
   ph.declare_entry("Material", "1", Patterns::Integer(1, 16), "1-based material number");
   ph.declare_entry("Lower corner", "0, 0", doubles(), "block: corner [m]");
   ph.declare_entry("Size", "1, 1", doubles(), "block: edge lengths [m]");
@@ -112,6 +112,9 @@ void declare_body(ParameterHandler& ph) {
   ph.declare_entry("Elements", "10, 10", Patterns::List(Patterns::Integer(1, 100000), 1, 3, ","),
                    "FE: block: elements along each axis; cylinder: axial subdivisions");
   ph.declare_entry("Refinements", "0", Patterns::Integer(0, 6), "FE: global refinements of the mesh");
+  ph.declare_entry("Mesh file", "", Patterns::Anything(),
+                   "mesh_file: a Gmsh .msh of quads (2D) or hexahedra (3D), relative to the scene file");
+  ph.declare_entry("Mesh scale", "1", Patterns::Double(1e-300), "mesh_file: metres per mesh unit");
   ph.declare_entry("Velocity", "0, 0", doubles(), "initial velocity [m/s]");
   ph.declare_entry("Specific internal energy", "0", Patterns::Double(), "[J/kg]");
 }
@@ -348,7 +351,8 @@ public:
     const std::string shape = ph_.get("Shape");
     b.shape = shape == "block"        ? problems::BodySpec::Shape::block
               : shape == "disc_rings" ? problems::BodySpec::Shape::disc_rings
-                                      : problems::BodySpec::Shape::cylinder;
+              : shape == "cylinder"   ? problems::BodySpec::Shape::cylinder
+                                      : problems::BodySpec::Shape::mesh_file;
     b.elements = get_ints(ph_, "Elements");
     b.refinements = int(ph_.get_integer("Refinements"));
     b.material = ph_.get_integer("Material") - 1;
@@ -368,6 +372,16 @@ public:
       for (double s : b.size)
         if (!(s > 0)) throw ParameterError(file_ + ": " + sec + "/Size must be positive");
       if (method_ == problems::Method::fem) require_length(sec, "Elements", b.elements.size(), dim);
+    } else if (b.shape == problems::BodySpec::Shape::mesh_file) {
+      if (method_ != problems::Method::fem)
+        throw ParameterError(file_ + ": " + sec + "/Shape = mesh_file needs Method = fem");
+      std::filesystem::path mesh = ph_.get("Mesh file");
+      if (mesh.empty()) throw ParameterError(file_ + ": " + sec + "/Mesh file is empty");
+      if (mesh.is_relative()) mesh = std::filesystem::path(file_).parent_path() / mesh;
+      if (!std::filesystem::is_regular_file(mesh))
+        throw ParameterError(file_ + ": " + sec + "/Mesh file: no such file " + mesh.string());
+      b.mesh_file = mesh.string();
+      b.mesh_scale = ph_.get_double("Mesh scale");
     } else if (b.shape == problems::BodySpec::Shape::cylinder) {
       if (dim != 3 || method_ != problems::Method::fem)
         throw ParameterError(file_ + ": " + sec + "/Shape = cylinder needs Dimension = 3 and Method = fem");

@@ -20,7 +20,7 @@ enum class Method { sph, asph, fem };
 
 /// A body of particles on a lattice.
 struct BodySpec {
-  enum class Shape { block, disc_rings, cylinder } shape = Shape::block;
+  enum class Shape { block, disc_rings, cylinder, mesh_file } shape = Shape::block;
   int material = 0;
   std::vector<double> lower_corner; ///< block: corner with the smallest coordinates [m]
   std::vector<double> size;         ///< block: edge lengths [m]
@@ -31,6 +31,8 @@ struct BodySpec {
   double length = 0;                ///< cylinder: length along y [m] (centre: of its lower end)
   std::vector<int> elements;        ///< FE: elements per axis (block), axial subdivisions (cylinder)
   int refinements = 0;              ///< FE: global refinements of that mesh
+  std::string mesh_file;            ///< FE, mesh_file: a Gmsh .msh (absolute, or relative to the scene)
+  double mesh_scale = 1;            ///< FE, mesh_file: its coordinates times this are metres
   std::vector<double> velocity;     ///< initial velocity [m/s]
   double internal_energy = 0;       ///< initial specific internal energy [J/kg]
 };
