@@ -5,6 +5,7 @@
 #include "apps/fem_simulation.h"
 
 #include "apps/simulation.h"
+#include "io/checkpoint.h"
 #include "io/output.h"
 #include "io/progress.h"
 
@@ -145,7 +146,8 @@ void FemSimulation<dim>::run() {
   if (!effective_prm_.empty())
     io::write_atomically((fs::path(scene_.output_dir) / "parameters.prm").string(), effective_prm_);
   const std::string summary_path = (fs::path(scene_.output_dir) / "summary.json").string();
-  const std::string base = scene_.name + (scene_.variant.empty() ? "" : "_" + scene_.variant);
+  std::string base = scene_.name + (scene_.variant.empty() ? "" : "_" + scene_.variant);
+  std::string history_name = "history.csv", frame_prefix = "mesh";
   const auto start = std::chrono::steady_clock::now();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   io::Progress progress(scene_.quiet, scene_.end_time);
@@ -165,10 +167,10 @@ void FemSimulation<dim>::run() {
     history << t;
     for (int d = 0; d < dim; ++d) history << "," << v[d];
     history << "," << tot.kinetic << "," << tot.internal << "\n";
-    io::write_atomically((fs::path(scene_.output_dir) / "history.csv").string(), history.str());
+    io::write_atomically((fs::path(scene_.output_dir) / history_name).string(), history.str());
     if (!scene_.write_frames) return;
     std::ostringstream name;
-    name << "frames/mesh_" << std::setw(6) << std::setfill('0') << records.size() << ".vtu";
+    name << "frames/" << frame_prefix << "_" << std::setw(6) << std::setfill('0') << records.size() << ".vtu";
     solid_->write_vtu((fs::path(scene_.output_dir) / name.str()).string(), t, step);
     records.emplace_back(t, name.str());
     std::ostringstream pvd;
@@ -176,8 +178,25 @@ void FemSimulation<dim>::run() {
     io::write_atomically((fs::path(scene_.output_dir) / (base + ".pvd")).string(), pvd.str());
   };
 
+  const std::string checkpoint_path = (fs::path(scene_.output_dir) / "checkpoint.h5").string();
+  auto checkpoint = [&] {
+    io::write_fem_checkpoint<dim>(checkpoint_path,
+                                  {scene_.name, problems::to_string(scene_.method), t, step, solid_->snapshot()});
+  };
   solid_->initialise();
-  initial_ = solid_->totals();
+  if (!scene_.restart_file.empty()) {
+    const auto c = io::read_fem_checkpoint<dim>(scene_.restart_file);
+    if (c.scene != scene_.name || c.method != problems::to_string(scene_.method))
+      throw io::CheckpointError(scene_.restart_file + ": a checkpoint of " + c.scene + " (" + c.method +
+                                "), not of " + scene_.name + " (" + problems::to_string(scene_.method) + ")");
+    solid_->restore(c.state);
+    t = c.time;
+    step = c.step;
+    base += "_restart_" + std::to_string(step);
+    history_name = "history_restart_" + std::to_string(step) + ".csv";
+    frame_prefix = "mesh_r" + std::to_string(step);
+  }
+  initial_ = solid_->totals(); // conservation is measured from the start of this run
   frame();
   fem::StepVote vote{0, "start", -1};
   double dt_first = 0;
@@ -199,13 +218,15 @@ void FemSimulation<dim>::run() {
       ++step;
       solid_->check_finite();
       if (scene_.frame_interval > 0 && step % scene_.frame_interval == 0) frame();
+      if (scene_.checkpoint_interval > 0 && step % scene_.checkpoint_interval == 0) checkpoint();
       progress.update(step, t, dt, vote.reason + " @" + std::to_string(vote.index), solid_->n_cells());
     }
   } catch (const fem::ElementError& e) {
     progress.finish();
     std::ostringstream msg;
     msg << "step " << step + 1 << ", t = " << t << " s: " << e.what();
-    frame(); // the last state, for inspection (FE checkpoints are not written yet)
+    frame(); // the last state, for inspection, and a checkpoint of it
+    checkpoint();
     fill_summary(step, t, wall());
     summary_.status = "error: " + msg.str();
     io::write_summary(summary_path, summary_);
@@ -214,6 +235,7 @@ void FemSimulation<dim>::run() {
   progress.update(step, t, vote.dt, vote.reason, solid_->n_cells(), true);
   progress.finish();
   frame();
+  checkpoint();
   fill_summary(step, t, wall());
   io::write_summary(summary_path, summary_);
 }

@@ -349,6 +349,57 @@ FemTotals<dim> Solid<dim>::totals() const {
 }
 
 template <int dim>
+FemSnapshot<dim> Solid<dim>::snapshot() const {
+  FemSnapshot<dim> s{x_, v_, a_, v_mid_, volume_, rho_, e_, p_, c_, q_, length_, trace_d_, jac_ratio_,
+                     dt_cell_, dt_cell0_, {}, {}, {}, steps_};
+  for (const auto* h : qp_) {
+    s.qp_s.push_back(h->s);
+    s.qp_eps_p.push_back(h->eps_p);
+    s.qp_T.push_back(h->T);
+  }
+  return s;
+}
+
+template <int dim>
+void Solid<dim>::restore(const FemSnapshot<dim>& s) {
+  const std::size_t nn = x_.size(), nc = cell_nodes_.size(), nq = qp_.size();
+  auto check = [](std::size_t got, std::size_t want, const char* what) {
+    if (got != want)
+      throw std::invalid_argument(std::string("restart: the checkpoint has ") + std::to_string(got) + " " + what +
+                                  ", the scene " + std::to_string(want));
+  };
+  for (const auto* v : {&s.x, &s.v, &s.a}) check(v->size(), nn, "node values");
+  if (!s.v_mid.empty()) check(s.v_mid.size(), nn, "node values");
+  for (const auto* v : {&s.volume, &s.rho, &s.e, &s.p, &s.c, &s.q, &s.length, &s.trace_d, &s.jac_ratio,
+                        &s.dt_cell, &s.dt_cell0})
+    check(v->size(), nc, "element values");
+  check(s.qp_s.size(), nq, "Gauss-point values");
+  check(s.qp_eps_p.size(), nq, "Gauss-point values");
+  check(s.qp_T.size(), nq, "Gauss-point values");
+  x_ = s.x;
+  v_ = s.v;
+  a_ = s.a;
+  v_mid_ = s.v_mid;
+  volume_ = s.volume;
+  rho_ = s.rho;
+  e_ = s.e;
+  p_ = s.p;
+  c_ = s.c;
+  q_ = s.q;
+  length_ = s.length;
+  trace_d_ = s.trace_d;
+  jac_ratio_ = s.jac_ratio;
+  dt_cell_ = s.dt_cell;
+  dt_cell0_ = s.dt_cell0;
+  for (std::size_t k = 0; k < nq; ++k) {
+    qp_[k]->s = s.qp_s[k];
+    qp_[k]->eps_p = s.qp_eps_p[k];
+    qp_[k]->T = s.qp_T[k];
+  }
+  steps_ = s.steps;
+}
+
+template <int dim>
 void Solid<dim>::check_finite() const {
   for (std::size_t c = 0; c < cell_nodes_.size(); ++c) {
     bool ok = std::isfinite(e_[c]) && std::isfinite(p_[c]) && rho_[c] > 0;

@@ -86,6 +86,16 @@ struct FemTotals {
   double total() const { return kinetic + internal; }
 };
 
+/// Everything a step depends on beyond the mesh and the masses of setup(): for checkpoints.
+template <int dim>
+struct FemSnapshot {
+  std::vector<Vec<dim>> x, v, a, v_mid;
+  std::vector<double> volume, rho, e, p, c, q, length, trace_d, jac_ratio, dt_cell, dt_cell0;
+  std::vector<Mat3> qp_s;
+  std::vector<double> qp_eps_p, qp_T;
+  long steps = 0;
+};
+
 template <int dim>
 class Solid {
 public:
@@ -110,6 +120,10 @@ public:
   void move_nodes(const std::vector<Vec<dim>>& velocity, double dt);
 
   FemTotals<dim> totals() const;
+
+  FemSnapshot<dim> snapshot() const;
+  /// Continue from a snapshot of a solid set up from the same scene (sizes are checked).
+  void restore(const FemSnapshot<dim>& snap);
   /// Throws ElementError for the first element with a non-finite state.
   void check_finite() const;
 

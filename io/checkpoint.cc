@@ -292,6 +292,84 @@ Checkpoint<dim> read_checkpoint(const std::string& path) {
   return c;
 }
 
+namespace {
+constexpr const char* fem_format_name = "impact-fem-checkpoint-1";
+
+/// The datasets of an FE snapshot, by name, for writing and reading alike.
+template <int dim, class Visit>
+void fem_fields(fem::FemSnapshot<dim>& s, Visit&& visit) {
+  visit("nodes/x", s.x);
+  visit("nodes/v", s.v);
+  visit("nodes/a", s.a);
+  visit("nodes/v_mid", s.v_mid);
+  visit("elements/volume", s.volume);
+  visit("elements/rho", s.rho);
+  visit("elements/e", s.e);
+  visit("elements/p", s.p);
+  visit("elements/c", s.c);
+  visit("elements/q", s.q);
+  visit("elements/length", s.length);
+  visit("elements/trace_d", s.trace_d);
+  visit("elements/jacobian_ratio", s.jac_ratio);
+  visit("elements/dt", s.dt_cell);
+  visit("elements/dt0", s.dt_cell0);
+  visit("gauss_points/s", s.qp_s);
+  visit("gauss_points/eps_p", s.qp_eps_p);
+  visit("gauss_points/T", s.qp_T);
+}
+} // namespace
+
+template <int dim>
+void write_fem_checkpoint(const std::string& path, const FemCheckpoint<dim>& c) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const std::string tmp = path + ".tmp";
+  {
+    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!file.valid()) throw CheckpointError("cannot create " + tmp);
+    Writer w(file);
+    w.attribute("format", std::string(fem_format_name));
+    w.attribute("scene", c.scene);
+    w.attribute("method", c.method);
+    w.attribute("dim", dim);
+    w.attribute("time_s", c.time);
+    w.attribute("step", c.step);
+    w.attribute("internal_steps", c.state.steps);
+    auto state = c.state;
+    fem_fields<dim>(state, [&](const std::string& name, const auto& v) { w.data(name, v); });
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw CheckpointError("cannot flush " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+template <int dim>
+FemCheckpoint<dim> read_fem_checkpoint(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (!std::filesystem::is_regular_file(path)) throw CheckpointError(path + ": no such checkpoint file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw CheckpointError(path + ": not an HDF5 file (or truncated)");
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.valid()) throw CheckpointError(path + ": cannot open (truncated or damaged HDF5 file?)");
+  Reader rd(file, path);
+  if (rd.text("format") != fem_format_name)
+    rd.fail("not an FE checkpoint (format " + rd.text("format") + ")");
+  if (rd.number<int>("dim") != dim)
+    rd.fail("a " + std::to_string(rd.number<int>("dim")) + "D checkpoint, the scene is " + std::to_string(dim) + "D");
+  FemCheckpoint<dim> c;
+  c.scene = rd.text("scene");
+  c.method = rd.text("method");
+  c.time = rd.number<double>("time_s");
+  c.step = rd.number<long>("step");
+  c.state.steps = rd.number<long>("internal_steps");
+  fem_fields<dim>(c.state, [&](const std::string& name, auto& v) {
+    v = rd.template data<typename std::decay_t<decltype(v)>::value_type>(name);
+  });
+  return c;
+}
+
+template void write_fem_checkpoint<2>(const std::string&, const FemCheckpoint<2>&);
+template void write_fem_checkpoint<3>(const std::string&, const FemCheckpoint<3>&);
+template FemCheckpoint<2> read_fem_checkpoint<2>(const std::string&);
+template FemCheckpoint<3> read_fem_checkpoint<3>(const std::string&);
+
 template void write_checkpoint<1>(const std::string&, const Checkpoint<1>&);
 template void write_checkpoint<2>(const std::string&, const Checkpoint<2>&);
 template void write_checkpoint<3>(const std::string&, const Checkpoint<3>&);

@@ -9,6 +9,7 @@
  */
 #pragma once
 
+#include "fem/solid.h"
 #include "sph/particle_system.h"
 
 #include <stdexcept>
@@ -36,5 +37,20 @@ void write_checkpoint(const std::string& path, const Checkpoint<dim>& c);
 /// Reads `path`; throws CheckpointError naming the file and what is wrong.
 template <int dim>
 Checkpoint<dim> read_checkpoint(const std::string& path);
+
+/// The same for an FE run: groups `nodes/`, `elements/`, `gauss_points/` (format "impact-fem-checkpoint-1").
+template <int dim>
+struct FemCheckpoint {
+  std::string scene, method;
+  double time = 0;
+  long step = 0;
+  fem::FemSnapshot<dim> state;
+};
+
+template <int dim>
+void write_fem_checkpoint(const std::string& path, const FemCheckpoint<dim>& c);
+
+template <int dim>
+FemCheckpoint<dim> read_fem_checkpoint(const std::string& path);
 
 } // namespace io

@@ -4,10 +4,12 @@
  *        like the same block from GridGenerator; bad mesh input gets a clear error.
  */
 #include "apps/simulation.h"
+#include "io/checkpoint.h"
 #include "io/parameters.h"
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -106,4 +108,38 @@ TEST(FemScenes, MissingOrBadMeshFileGetsAClearError) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("junk.msh"), std::string::npos) << e.what();
   }
+}
+
+TEST(FemScenes, RestartContinuesBitwise) {
+  // 2N steps in one run equal N steps, a checkpoint, and N more from it
+  const auto file = scene_with_body("restart.prm",
+                                    "  set Shape = block\n  set Lower corner = -0.0038, 0\n  set Size = 0.0076, 0.02546\n"
+                                    "  set Elements = 10, 30\n  set Material = 1\n  set Velocity = 0, -200\n", 1e-4);
+  auto run = [&](long steps, const std::string& out, const std::string& restart) {
+    auto scene = io::read_scene(file, {"Time/Maximum steps=" + std::to_string(steps)});
+    scene.output_dir = (dir / out).string();
+    scene.quiet = true;
+    scene.restart_file = restart;
+    app::run_scene(scene);
+    return io::read_fem_checkpoint<2>((dir / out / "checkpoint.h5").string());
+  };
+  const auto whole = run(400, "whole", "");
+  run(200, "first", "");
+  const auto resumed = run(400, "resumed", (dir / "first" / "checkpoint.h5").string());
+  EXPECT_EQ(whole.step, 400);
+  EXPECT_EQ(resumed.step, 400);
+  EXPECT_EQ(whole.time, resumed.time);
+  const auto& a = whole.state;
+  const auto& b = resumed.state;
+  auto same = [](const auto& u, const auto& v) {
+    return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
+  };
+  EXPECT_TRUE(same(a.x, b.x));
+  EXPECT_TRUE(same(a.v, b.v));
+  EXPECT_TRUE(same(a.e, b.e));
+  EXPECT_TRUE(same(a.p, b.p));
+  EXPECT_TRUE(same(a.qp_s, b.qp_s));
+  EXPECT_TRUE(same(a.qp_eps_p, b.qp_eps_p));
+  // a particle checkpoint is not an FE one
+  EXPECT_THROW(io::read_checkpoint<2>((dir / "whole" / "checkpoint.h5").string()), io::CheckpointError);
 }
