@@ -46,12 +46,14 @@ void make_mesh(const problems::BodySpec& b, dealii::Triangulation<dim>& tria) {
   } else if (b.shape == BodySpec::Shape::cylinder) {
     if constexpr (dim == 3) {
       // deal.II's cylinder lies along x: refine on its manifold, then turn it onto y
-      dealii::GridGenerator::subdivided_cylinder(tria, unsigned(b.elements[0]), b.radius, 0.5 * b.length);
+      dealii::GridGenerator::subdivided_cylinder(tria, unsigned(b.elements[0]), b.radius,
+                                                 0.5 * b.length);
       tria.refine_global(unsigned(b.refinements));
       tria.set_all_manifold_ids(dealii::numbers::flat_manifold_id);
       tria.reset_all_manifolds();
       dealii::GridTools::rotate(dealii::Tensor<1, 3>({0.0, 0.0, 1.0}), 0.5 * M_PI, tria);
-      dealii::GridTools::shift(dealii::Tensor<1, 3>({b.centre[0], b.centre[1] + 0.5 * b.length, b.centre[2]}), tria);
+      dealii::GridTools::shift(
+          dealii::Tensor<1, 3>({b.centre[0], b.centre[1] + 0.5 * b.length, b.centre[2]}), tria);
     }
   } else if (b.shape == BodySpec::Shape::mesh_file) {
     dealii::GridIn<dim> in;
@@ -66,7 +68,8 @@ void make_mesh(const problems::BodySpec& b, dealii::Triangulation<dim>& tria) {
     dealii::GridTools::scale(b.mesh_scale, tria);
     tria.refine_global(unsigned(b.refinements));
   } else {
-    throw std::invalid_argument("an FE body must be a block, a cylinder or a mesh file, not disc_rings");
+    throw std::invalid_argument(
+        "an FE body must be a block, a cylinder or a mesh file, not disc_rings");
   }
 }
 
@@ -85,15 +88,18 @@ FemSimulation<dim>::FemSimulation(const problems::Scene& scene, std::string effe
     walls.push_back(wall);
   }
   if (scene_.bodies.size() != 1)
-    throw std::invalid_argument("an FE scene has one body for now (" + std::to_string(scene_.bodies.size()) +
+    throw std::invalid_argument("an FE scene has one body for now (" +
+                                std::to_string(scene_.bodies.size()) +
                                 " given): meshes of several bodies are not merged yet");
   solid_ = std::make_unique<fem::Solid<dim>>(scene_.materials, scene_.fem, walls);
   const auto& b = scene_.bodies[0];
   make_mesh<dim>(b, solid_->triangulation());
-  for (const auto& cell : solid_->triangulation().active_cell_iterators()) cell->set_material_id(0);
+  for (const auto& cell : solid_->triangulation().active_cell_iterators())
+    cell->set_material_id(0);
   fem::Part<dim> part;
   part.material = b.material;
-  for (int d = 0; d < dim; ++d) part.velocity[d] = b.velocity[d];
+  for (int d = 0; d < dim; ++d)
+    part.velocity[d] = b.velocity[d];
   part.internal_energy = b.internal_energy;
   solid_->setup({part});
 }
@@ -109,7 +115,8 @@ problems::Observables measure_fem(const problems::Scene& scene, const fem::Solid
   if constexpr (dim == 3) {
     const auto& c = scene.bodies[0].centre;
     double r = 0;
-    for (const auto& x : solid.positions()) r = std::max(r, std::hypot(x[0] - c[0], x[2] - c[2]));
+    for (const auto& x : solid.positions())
+      r = std::max(r, std::hypot(x[0] - c[0], x[2] - c[2]));
     obs.emplace_back("final_diameter_m", 2 * r);
   }
   return obs;
@@ -128,7 +135,8 @@ void FemSimulation<dim>::fill_summary(long steps, double t, double wall_s) {
   summary_.threads = omp_get_max_threads();
   summary_.elements = solid_->n_cells();
   summary_.nodes = solid_->n_nodes();
-  summary_.element_updates_per_s = wall_s > 0 ? double(steps) * double(solid_->n_cells()) / wall_s : 0.0;
+  summary_.element_updates_per_s =
+      wall_s > 0 ? double(steps) * double(solid_->n_cells()) / wall_s : 0.0;
   summary_.mass_rel = std::abs(now.mass - initial_.mass) / initial_.mass;
   // the walls take momentum; relative to sum m |v| as for the particles
   summary_.momentum_rel = initial_.momentum_scale > 0
@@ -149,7 +157,9 @@ void FemSimulation<dim>::run() {
   std::string base = scene_.name + (scene_.variant.empty() ? "" : "_" + scene_.variant);
   std::string history_name = "history.csv", frame_prefix = "mesh";
   const auto start = std::chrono::steady_clock::now();
-  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  auto wall = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   io::Progress progress(scene_.quiet, scene_.end_time);
 
   double t = 0;
@@ -157,7 +167,9 @@ void FemSimulation<dim>::run() {
   std::vector<std::pair<double, std::string>> records;
   std::ostringstream history;
   history << "t_s";
-  for (int d = 0; d < dim; ++d) history << ",v" << "xyz"[d] << "_m_per_s";
+  for (int d = 0; d < dim; ++d)
+    history << ",v"
+            << "xyz"[d] << "_m_per_s";
   history << ",kinetic_J,internal_J\n";
   auto frame = [&] {
     if (last_frame == step) return;
@@ -165,12 +177,14 @@ void FemSimulation<dim>::run() {
     const auto tot = solid_->totals();
     Eigen::Matrix<double, dim, 1> v = tot.momentum / tot.mass;
     history << t;
-    for (int d = 0; d < dim; ++d) history << "," << v[d];
+    for (int d = 0; d < dim; ++d)
+      history << "," << v[d];
     history << "," << tot.kinetic << "," << tot.internal << "\n";
     io::write_atomically((fs::path(scene_.output_dir) / history_name).string(), history.str());
     if (!scene_.write_frames) return;
     std::ostringstream name;
-    name << "frames/" << frame_prefix << "_" << std::setw(6) << std::setfill('0') << records.size() << ".vtu";
+    name << "frames/" << frame_prefix << "_" << std::setw(6) << std::setfill('0') << records.size()
+         << ".vtu";
     solid_->write_vtu((fs::path(scene_.output_dir) / name.str()).string(), t, step);
     records.emplace_back(t, name.str());
     std::ostringstream pvd;
@@ -180,15 +194,16 @@ void FemSimulation<dim>::run() {
 
   const std::string checkpoint_path = (fs::path(scene_.output_dir) / "checkpoint.h5").string();
   auto checkpoint = [&] {
-    io::write_fem_checkpoint<dim>(checkpoint_path,
-                                  {scene_.name, problems::to_string(scene_.method), t, step, solid_->snapshot()});
+    io::write_fem_checkpoint<dim>(checkpoint_path, {scene_.name, problems::to_string(scene_.method),
+                                                    t, step, solid_->snapshot()});
   };
   solid_->initialise();
   if (!scene_.restart_file.empty()) {
     const auto c = io::read_fem_checkpoint<dim>(scene_.restart_file);
     if (c.scene != scene_.name || c.method != problems::to_string(scene_.method))
-      throw io::CheckpointError(scene_.restart_file + ": a checkpoint of " + c.scene + " (" + c.method +
-                                "), not of " + scene_.name + " (" + problems::to_string(scene_.method) + ")");
+      throw io::CheckpointError(scene_.restart_file + ": a checkpoint of " + c.scene + " (" +
+                                c.method + "), not of " + scene_.name + " (" +
+                                problems::to_string(scene_.method) + ")");
     solid_->restore(c.state);
     t = c.time;
     step = c.step;
@@ -208,8 +223,8 @@ void FemSimulation<dim>::run() {
       const double floor = std::max(scene_.min_dt, scene_.min_dt_fraction * dt_first);
       if (!(vote.dt >= floor)) {
         std::ostringstream msg;
-        msg << "the stable time step " << vote.dt << " s (" << vote.reason << " at element " << vote.index
-            << ") fell below the floor " << floor << " s";
+        msg << "the stable time step " << vote.dt << " s (" << vote.reason << " at element "
+            << vote.index << ") fell below the floor " << floor << " s";
         throw fem::ElementError(msg.str(), vote.index);
       }
       const double dt = std::min(vote.dt, scene_.end_time - t);
@@ -219,7 +234,8 @@ void FemSimulation<dim>::run() {
       solid_->check_finite();
       if (scene_.frame_interval > 0 && step % scene_.frame_interval == 0) frame();
       if (scene_.checkpoint_interval > 0 && step % scene_.checkpoint_interval == 0) checkpoint();
-      progress.update(step, t, dt, vote.reason + " @" + std::to_string(vote.index), solid_->n_cells());
+      progress.update(step, t, dt, vote.reason + " @" + std::to_string(vote.index),
+                      solid_->n_cells());
     }
   } catch (const fem::ElementError& e) {
     progress.finish();

@@ -16,7 +16,7 @@ namespace app {
 
 template <int dim>
 class FemSimulation {
-public:
+ public:
   explicit FemSimulation(const problems::Scene& scene, std::string effective_prm = "");
 
   /// Step to the end time; throws RunError after writing a last frame if an element fails.
@@ -25,7 +25,7 @@ public:
   const fem::Solid<dim>& solid() const { return *solid_; }
   const io::RunSummary& summary() const { return summary_; }
 
-private:
+ private:
   void fill_summary(long steps, double t, double wall_s);
 
   problems::Scene scene_;

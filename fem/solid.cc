@@ -68,7 +68,8 @@ Solid<dim>::Solid(std::vector<materials::Material> materials, FemOptions options
                   std::vector<Wall<dim>> walls)
     : materials_(std::move(materials)), opt_(options), walls_(std::move(walls)),
       fe_(dealii::FE_Q<dim>(1), dim), dof_handler_(tria_) {
-  for (auto& w : walls_) w.normal.normalize();
+  for (auto& w : walls_)
+    w.normal.normalize();
 }
 
 template <int dim>
@@ -77,7 +78,8 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
   for (const auto& part : parts_)
     if (part.material < 0 || part.material >= int(materials_.size()))
       throw std::invalid_argument("FE part with material id " + std::to_string(part.material) +
-                                  ", but the scene has " + std::to_string(materials_.size()) + " materials");
+                                  ", but the scene has " + std::to_string(materials_.size()) +
+                                  " materials");
   dof_handler_.distribute_dofs(fe_);
 
   // the reference Q1 element at the 2^dim Gauss points
@@ -94,7 +96,8 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
   // nodes are the mesh's vertices
   const auto& vertices = tria_.get_vertices();
   x_.resize(vertices.size());
-  for (std::size_t k = 0; k < vertices.size(); ++k) x_[k] = to_eigen(vertices[k]);
+  for (std::size_t k = 0; k < vertices.size(); ++k)
+    x_[k] = to_eigen(vertices[k]);
   v_.assign(x_.size(), Vec<dim>::Zero());
   a_.assign(x_.size(), Vec<dim>::Zero());
   m_.assign(x_.size(), 0.0);
@@ -114,8 +117,9 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
   for (const auto& cell : tria_.active_cell_iterators()) {
     const auto id = cell->material_id();
     if (id >= parts_.size())
-      throw std::invalid_argument("element " + std::to_string(c) + " has material id " + std::to_string(id) +
-                                  ", but the scene has " + std::to_string(parts_.size()) + " FE parts");
+      throw std::invalid_argument("element " + std::to_string(c) + " has material id " +
+                                  std::to_string(id) + ", but the scene has " +
+                                  std::to_string(parts_.size()) + " FE parts");
     part_[c] = int(id);
     const auto& part = parts_[id];
     const auto& mat = materials_[part.material];
@@ -135,12 +139,16 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
     double volume = 0;
     for (int q = 0; q < qpoints_per_cell; ++q) {
       Eigen::Matrix<double, dim, dim> J = Eigen::Matrix<double, dim, dim>::Zero();
-      for (int a = 0; a < nodes_per_cell; ++a) J += X[a] * ref_grad_[q][a].transpose();
+      for (int a = 0; a < nodes_per_cell; ++a)
+        J += X[a] * ref_grad_[q][a].transpose();
       const double dv = J.determinant() * ref_weight_[q];
       if (!(dv > 0))
-        throw ElementError("element " + std::to_string(c) + " of the initial mesh has a non-positive Jacobian", long(c));
+        throw ElementError("element " + std::to_string(c) +
+                               " of the initial mesh has a non-positive Jacobian",
+                           long(c));
       volume += dv;
-      for (int a = 0; a < nodes_per_cell; ++a) m_[cell_nodes_[c][a]] += mat.density * ref_value_[q][a] * dv;
+      for (int a = 0; a < nodes_per_cell; ++a)
+        m_[cell_nodes_[c][a]] += mat.density * ref_value_[q][a] * dv;
     }
     volume_[c] = volume;
     mass_[c] = mat.density * volume;
@@ -173,13 +181,14 @@ void Solid<dim>::compute_forces(double dt) {
       X[a] = x_[nodes[a]];
       V[a] = v_[nodes[a]];
     }
-    // Kinematics: L from v^{n+1/2} on the mid-step mesh x^{n+1/2} = x^{n+1} - dt/2 v^{n+1/2} (then a
-    // rigid rotation increment gives an exactly skew L, whose Hughes–Winget rotation is the
+    // Kinematics: L from v^{n+1/2} on the mid-step mesh x^{n+1/2} = x^{n+1} - dt/2 v^{n+1/2} (then
+    // a rigid rotation increment gives an exactly skew L, whose Hughes–Winget rotation is the
     // increment itself); volume and forces on the end-of-step mesh.
     std::array<std::array<Vec<dim>, nodes_per_cell>, qpoints_per_cell> grad;
     std::array<MatD, qpoints_per_cell> L;
     std::array<double, qpoints_per_cell> dV;
-    double volume = 0, div = 0, volume_mid = 0, det_lo = std::numeric_limits<double>::infinity(), det_hi = 0;
+    double volume = 0, div = 0, volume_mid = 0, det_lo = std::numeric_limits<double>::infinity(),
+           det_hi = 0;
     for (int q = 0; q < qpoints_per_cell; ++q) {
       MatD J = MatD::Zero(), J_mid = MatD::Zero();
       for (int a = 0; a < nodes_per_cell; ++a) {
@@ -233,7 +242,8 @@ void Solid<dim>::compute_forces(double dt) {
     // element: bulk viscosity, energy (trapezoidal in p, one predictor), EOS
     double q_visc = 0;
     if (div < 0 && dt > 0)
-      q_visc = rho * l * (opt_.q_quadratic * opt_.q_quadratic * l * div * div - opt_.q_linear * c_[c] * div);
+      q_visc = rho * l *
+               (opt_.q_quadratic * opt_.q_quadratic * l * div * div - opt_.q_linear * c_[c] * div);
     try {
       if (dt > 0) {
         const double dvol = volume - volume_[c];
@@ -256,23 +266,27 @@ void Solid<dim>::compute_forces(double dt) {
     trace_d_[c] = div;
     jac_ratio_[c] = det_lo / det_hi;
     const double c_l = std::sqrt(c_[c] * c_[c] + 4.0 * G / (3.0 * rho));
-    const double qv = div < 0 ? opt_.q_linear * c_[c] + opt_.q_quadratic * opt_.q_quadratic * l * (-div) : 0.0;
+    const double qv =
+        div < 0 ? opt_.q_linear * c_[c] + opt_.q_quadratic * opt_.q_quadratic * l * (-div) : 0.0;
     dt_cell_[c] = l / (qv + std::sqrt(qv * qv + c_l * c_l));
 
     // internal forces f_a = -int sigma grad N_a dV, the pressure constant over the element
     auto& f = cell_force_[c];
-    for (int a = 0; a < nodes_per_cell; ++a) f[a] = Vec<dim>::Zero();
+    for (int a = 0; a < nodes_per_cell; ++a)
+      f[a] = Vec<dim>::Zero();
     const double pq = p_[c] + q_visc;
     for (int q = 0; q < qpoints_per_cell; ++q) {
       MatD sigma = block<dim>(history(std::size_t(c), q).s);
       sigma.diagonal().array() -= pq;
-      for (int a = 0; a < nodes_per_cell; ++a) f[a] -= dV[q] * (sigma * grad[q][a]);
+      for (int a = 0; a < nodes_per_cell; ++a)
+        f[a] -= dV[q] * (sigma * grad[q][a]);
     }
   }
   if (first_bad != std::numeric_limits<long>::max()) {
     std::ostringstream msg;
     Vec<dim> centre = Vec<dim>::Zero();
-    for (int a = 0; a < nodes_per_cell; ++a) centre += x_[cell_nodes_[first_bad][a]] / nodes_per_cell;
+    for (int a = 0; a < nodes_per_cell; ++a)
+      centre += x_[cell_nodes_[first_bad][a]] / nodes_per_cell;
     msg << "element " << first_bad << " (centre " << centre.transpose()
         << ") inverted (non-positive Jacobian) or reached a non-physical state";
     throw ElementError(msg.str(), first_bad);
@@ -281,7 +295,8 @@ void Solid<dim>::compute_forces(double dt) {
 #pragma omp parallel for schedule(static)
   for (long k = 0; k < long(x_.size()); ++k) {
     Vec<dim> f = Vec<dim>::Zero();
-    for (const auto& [c, a] : node_cells_[k]) f += cell_force_[c][a];
+    for (const auto& [c, a] : node_cells_[k])
+      f += cell_force_[c][a];
     a_[k] = m_[k] > 0 ? Vec<dim>(f / m_[k]) : Vec<dim>::Zero();
   }
 }
@@ -302,23 +317,28 @@ void Solid<dim>::advance(double dt) {
   const double hdt = 0.5 * dt;
   const long n = long(x_.size());
 #pragma omp parallel for schedule(static)
-  for (long k = 0; k < n; ++k) v_[k] += hdt * a_[k];
+  for (long k = 0; k < n; ++k)
+    v_[k] += hdt * a_[k];
   apply_walls(dt);
   v_mid_ = v_;
 #pragma omp parallel for schedule(static)
-  for (long k = 0; k < n; ++k) x_[k] += dt * v_[k];
+  for (long k = 0; k < n; ++k)
+    x_[k] += dt * v_[k];
   compute_forces(dt);
 #pragma omp parallel for schedule(static)
-  for (long k = 0; k < n; ++k) v_[k] += hdt * a_[k];
+  for (long k = 0; k < n; ++k)
+    v_[k] += hdt * a_[k];
   ++steps_;
 }
 
 template <int dim>
 void Solid<dim>::move_nodes(const std::vector<Vec<dim>>& velocity, double dt) {
-  if (velocity.size() != x_.size()) throw std::invalid_argument("move_nodes: one velocity per node");
+  if (velocity.size() != x_.size())
+    throw std::invalid_argument("move_nodes: one velocity per node");
   v_ = velocity;
   v_mid_ = v_;
-  for (std::size_t k = 0; k < x_.size(); ++k) x_[k] += dt * v_[k];
+  for (std::size_t k = 0; k < x_.size(); ++k)
+    x_[k] += dt * v_[k];
   compute_forces(dt);
   ++steps_;
 }
@@ -338,20 +358,22 @@ FemTotals<dim> Solid<dim>::totals() const {
     t.mass += m_[k];
     t.momentum += m_[k] * v_[k];
     t.momentum_scale += m_[k] * v_[k].norm();
-    // the leapfrog's own kinetic energy, 1/2 m v^{n-1/2} . v^{n+1/2} with v^{n+1/2} = 2 v^n - v^{n-1/2}
-    // (Hairer, Lubich & Wanner's modified energy; exactly conserved with U for linear elasticity,
-    // where 1/2 m |v^n|^2 is not: it counts the front's high-frequency ringing at O((omega dt)^2))
+    // the leapfrog's own kinetic energy, 1/2 m v^{n-1/2} . v^{n+1/2} with v^{n+1/2} = 2 v^n -
+    // v^{n-1/2} (Hairer, Lubich & Wanner's modified energy; exactly conserved with U for linear
+    // elasticity, where 1/2 m |v^n|^2 is not: it counts the front's high-frequency ringing at
+    // O((omega dt)^2))
     const Vec<dim>& vm = v_mid_.empty() ? v_[k] : v_mid_[k];
     t.kinetic += 0.5 * m_[k] * vm.dot(2.0 * v_[k] - vm);
   }
-  for (std::size_t c = 0; c < mass_.size(); ++c) t.internal += mass_[c] * e_[c];
+  for (std::size_t c = 0; c < mass_.size(); ++c)
+    t.internal += mass_[c] * e_[c];
   return t;
 }
 
 template <int dim>
 FemSnapshot<dim> Solid<dim>::snapshot() const {
-  FemSnapshot<dim> s{x_, v_, a_, v_mid_, volume_, rho_, e_, p_, c_, q_, length_, trace_d_, jac_ratio_,
-                     dt_cell_, dt_cell0_, {}, {}, {}, steps_};
+  FemSnapshot<dim> s{x_,      v_,       a_,         v_mid_,   volume_,   rho_, e_, p_, c_,    q_,
+                     length_, trace_d_, jac_ratio_, dt_cell_, dt_cell0_, {},   {}, {}, steps_};
   for (const auto* h : qp_) {
     s.qp_s.push_back(h->s);
     s.qp_eps_p.push_back(h->eps_p);
@@ -365,13 +387,15 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   const std::size_t nn = x_.size(), nc = cell_nodes_.size(), nq = qp_.size();
   auto check = [](std::size_t got, std::size_t want, const char* what) {
     if (got != want)
-      throw std::invalid_argument(std::string("restart: the checkpoint has ") + std::to_string(got) + " " + what +
-                                  ", the scene " + std::to_string(want));
+      throw std::invalid_argument(std::string("restart: the checkpoint has ") +
+                                  std::to_string(got) + " " + what + ", the scene " +
+                                  std::to_string(want));
   };
-  for (const auto* v : {&s.x, &s.v, &s.a}) check(v->size(), nn, "node values");
+  for (const auto* v : {&s.x, &s.v, &s.a})
+    check(v->size(), nn, "node values");
   if (!s.v_mid.empty()) check(s.v_mid.size(), nn, "node values");
-  for (const auto* v : {&s.volume, &s.rho, &s.e, &s.p, &s.c, &s.q, &s.length, &s.trace_d, &s.jac_ratio,
-                        &s.dt_cell, &s.dt_cell0})
+  for (const auto* v : {&s.volume, &s.rho, &s.e, &s.p, &s.c, &s.q, &s.length, &s.trace_d,
+                        &s.jac_ratio, &s.dt_cell, &s.dt_cell0})
     check(v->size(), nc, "element values");
   check(s.qp_s.size(), nq, "Gauss-point values");
   check(s.qp_eps_p.size(), nq, "Gauss-point values");
@@ -405,7 +429,8 @@ void Solid<dim>::check_finite() const {
     bool ok = std::isfinite(e_[c]) && std::isfinite(p_[c]) && rho_[c] > 0;
     for (int a = 0; a < nodes_per_cell && ok; ++a)
       ok = x_[cell_nodes_[c][a]].allFinite() && v_[cell_nodes_[c][a]].allFinite();
-    for (int q = 0; q < qpoints_per_cell && ok; ++q) ok = history(c, q).s.allFinite();
+    for (int q = 0; q < qpoints_per_cell && ok; ++q)
+      ok = history(c, q).s.allFinite();
     if (!ok)
       throw ElementError("non-finite state in element " + std::to_string(c) + " (rho = " +
                              std::to_string(rho_[c]) + ", e = " + std::to_string(e_[c]) + ")",
@@ -416,21 +441,24 @@ void Solid<dim>::check_finite() const {
 template <int dim>
 Mat3 Solid<dim>::mean_deviatoric_stress(std::size_t c) const {
   Mat3 s = Mat3::Zero();
-  for (int q = 0; q < qpoints_per_cell; ++q) s += history(c, q).s / qpoints_per_cell;
+  for (int q = 0; q < qpoints_per_cell; ++q)
+    s += history(c, q).s / qpoints_per_cell;
   return s;
 }
 
 template <int dim>
 double Solid<dim>::mean_plastic_strain(std::size_t c) const {
   double e = 0;
-  for (int q = 0; q < qpoints_per_cell; ++q) e += history(c, q).eps_p / qpoints_per_cell;
+  for (int q = 0; q < qpoints_per_cell; ++q)
+    e += history(c, q).eps_p / qpoints_per_cell;
   return e;
 }
 
 template <int dim>
 double Solid<dim>::mean_temperature(std::size_t c) const {
   double t = 0;
-  for (int q = 0; q < qpoints_per_cell; ++q) t += history(c, q).T / qpoints_per_cell;
+  for (int q = 0; q < qpoints_per_cell; ++q)
+    t += history(c, q).T / qpoints_per_cell;
   return t;
 }
 
@@ -438,24 +466,28 @@ template <int dim>
 void Solid<dim>::write_vtu(const std::string& path, double time, long step) {
   // the mesh takes the nodes' present positions (the triangulation is only geometry for DataOut)
   for (const auto& cell : tria_.active_cell_iterators())
-    for (unsigned a = 0; a < nodes_per_cell; ++a) cell->vertex(a) = to_point<dim>(x_[cell->vertex_index(a)]);
+    for (unsigned a = 0; a < nodes_per_cell; ++a)
+      cell->vertex(a) = to_point<dim>(x_[cell->vertex_index(a)]);
 
   dealii::Vector<double> velocity(dof_handler_.n_dofs());
   for (const auto& cell : dof_handler_.active_cell_iterators())
     for (unsigned a = 0; a < nodes_per_cell; ++a)
-      for (unsigned d = 0; d < dim; ++d) velocity[cell->vertex_dof_index(a, d)] = v_[cell->vertex_index(a)][d];
+      for (unsigned d = 0; d < dim; ++d)
+        velocity[cell->vertex_dof_index(a, d)] = v_[cell->vertex_index(a)][d];
 
   const std::size_t n = n_cells();
   std::vector<std::pair<std::string, dealii::Vector<double>>> fields;
   auto field = [&](const std::string& name, auto value) {
     dealii::Vector<double> f(n);
-    for (std::size_t c = 0; c < n; ++c) f[c] = value(c);
+    for (std::size_t c = 0; c < n; ++c)
+      f[c] = value(c);
     fields.emplace_back(name, std::move(f));
   };
   field("pressure_Pa", [&](std::size_t c) { return p_[c]; });
   field("density_kg_per_m3", [&](std::size_t c) { return rho_[c]; });
   field("internal_energy_J_per_kg", [&](std::size_t c) { return e_[c]; });
-  field("von_mises_Pa", [&](std::size_t c) { return materials::von_mises(mean_deviatoric_stress(c)); });
+  field("von_mises_Pa",
+        [&](std::size_t c) { return materials::von_mises(mean_deviatoric_stress(c)); });
   field("plastic_strain", [&](std::size_t c) { return mean_plastic_strain(c); });
   field("temperature_K", [&](std::size_t c) { return mean_temperature(c); });
   field("jacobian_ratio", [&](std::size_t c) { return jac_ratio_[c]; });
@@ -473,7 +505,8 @@ void Solid<dim>::write_vtu(const std::string& path, double time, long step) {
   const std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation> kinds(
       dim, dealii::DataComponentInterpretation::component_is_part_of_vector);
   out.add_data_vector(velocity, names, dealii::DataOut<dim>::type_dof_data, kinds);
-  for (const auto& [name, f] : fields) out.add_data_vector(f, name, dealii::DataOut<dim>::type_cell_data);
+  for (const auto& [name, f] : fields)
+    out.add_data_vector(f, name, dealii::DataOut<dim>::type_cell_data);
   out.build_patches();
   out.set_flags(dealii::DataOutBase::VtkFlags(time, unsigned(step)));
   const std::string tmp = path + ".tmp";

@@ -6,14 +6,14 @@
  *
  * The element is the mean-dilatation ("selective-reduced") Q1: the deviatoric stress lives at the
  * 2^dim Gauss points; pressure, density and internal energy are one per element, from the element's
- * volume (rho = m_e / V_e) and its mean dilatation rate. Full integration of the deviatoric part has
- * no hourglass modes; the constant pressure removes the volumetric locking of plastic (isochoric)
- * flow. A linear + quadratic bulk viscosity q spreads shocks over a few elements.
+ * volume (rho = m_e / V_e) and its mean dilatation rate. Full integration of the deviatoric part
+ * has no hourglass modes; the constant pressure removes the volumetric locking of plastic
+ * (isochoric) flow. A linear + quadratic bulk viscosity q spreads shocks over a few elements.
  *
- * Per step (kick–drift–kick, as the particles): v += dt/2 a; walls; x += dt v; then per element, with
- * L = sum_a v_a (x) grad N_a at each Gauss point of the moved mesh: the Jaumann increment with radial
- * return at each Gauss point, the element's volume, density, energy (trapezoidal in p) and EOS
- * pressure, and the internal forces f_a = -int sigma grad N_a dV; a = f / m; v += dt/2 a.
+ * Per step (kick–drift–kick, as the particles): v += dt/2 a; walls; x += dt v; then per element,
+ * with L = sum_a v_a (x) grad N_a at each Gauss point of the moved mesh: the Jaumann increment with
+ * radial return at each Gauss point, the element's volume, density, energy (trapezoidal in p) and
+ * EOS pressure, and the internal forces f_a = -int sigma grad N_a dV; a = f / m; v += dt/2 a.
  */
 #pragma once
 
@@ -63,11 +63,12 @@ struct QuadraturePointHistory {
 
 /// An element that turned inside out (or a non-finite state), with the element's index.
 class ElementError : public std::runtime_error {
-public:
-  ElementError(const std::string& what, long element) : std::runtime_error(what), element_(element) {}
+ public:
+  ElementError(const std::string& what, long element)
+      : std::runtime_error(what), element_(element) {}
   long element() const { return element_; }
 
-private:
+ private:
   long element_;
 };
 
@@ -98,11 +99,12 @@ struct FemSnapshot {
 
 template <int dim>
 class Solid {
-public:
+ public:
   static constexpr int nodes_per_cell = 1 << dim;
   static constexpr int qpoints_per_cell = 1 << dim;
 
-  Solid(std::vector<materials::Material> materials, FemOptions options, std::vector<Wall<dim>> walls);
+  Solid(std::vector<materials::Material> materials, FemOptions options,
+        std::vector<Wall<dim>> walls);
 
   /// The mesh to fill (GridGenerator, GridIn) before setup(); cell material ids index `parts`.
   dealii::Triangulation<dim>& triangulation() { return tria_; }
@@ -156,13 +158,15 @@ public:
   /// Write the mesh as it is now to `path` (VTU, deal.II DataOut), atomically.
   void write_vtu(const std::string& path, double time, long step);
 
-private:
+ private:
   /// Per element: kinematics, stress update, EOS, element forces; then nodal sums. `dt` is the
   /// step just taken (0 for the initial state: no increments, forces of the present stress).
   void compute_forces(double dt);
   void apply_walls(double dt);
   /// The Gauss-point history of cell c (CellDataStorage).
-  QuadraturePointHistory& history(std::size_t c, int q) const { return *qp_[c * qpoints_per_cell + q]; }
+  QuadraturePointHistory& history(std::size_t c, int q) const {
+    return *qp_[c * qpoints_per_cell + q];
+  }
 
   std::vector<materials::Material> materials_;
   FemOptions opt_;
@@ -172,7 +176,8 @@ private:
   dealii::Triangulation<dim> tria_;
   dealii::FESystem<dim> fe_;
   dealii::DoFHandler<dim> dof_handler_;
-  dealii::CellDataStorage<typename dealii::Triangulation<dim>::cell_iterator, QuadraturePointHistory>
+  dealii::CellDataStorage<typename dealii::Triangulation<dim>::cell_iterator,
+                          QuadraturePointHistory>
       qp_data_;
 
   // reference element: shape gradients and values at the Gauss points, weights

@@ -187,7 +187,7 @@ bool ParticleSystem<dim>::lists_valid() const {
   constexpr double S = CubicSpline<dim>::support;
   for (std::size_t i = 0; i < p_.n_real; ++i)
     if (S * reach_length(i) + closing > list_radius_[i]) return false;
-  if (!opt_.asph) return true;
+  if (!prune_to_ellipses()) return true;
   // A pair left out of an ASPH list had |G_k^b x^b| >= S (1 + skin) for both k (b: at the build).
   // Now |G_k^b x| >= S (1 + skin) - |G_k^b|_2 closing, and |G_k x| >= |G_k^b x| / |G_k^b H_k|_2, with
   // |B|_2 <= 1 + |B - I|_F; the pair is still outside both supports while that bound is >= S.
@@ -266,7 +266,9 @@ void ParticleSystem<dim>::update_neighbours() {
     list_radius_.resize(p_.size());
     for (std::size_t g = p_.n_real; g < p_.size(); ++g) list_radius_[g] = list_radius_[ghost_source_[g - p_.n_real][0]];
     search_.build(p_.x, p_.n_real, list_radius_);
-    if (opt_.asph) { // keep the pairs inside either inflated ellipse (ghosts carry mirrored H)
+    // ASPH with H evolved by the flow: keep the pairs inside either inflated ellipse (ghosts carry
+    // mirrored H). The ideal-H blend moves H every step, which would rebuild every step: circles.
+    if (prune_to_ellipses()) {
       std::vector<MatD<dim>> G(p_.size());
       for (std::size_t i = 0; i < p_.size(); ++i) G[i] = p_.H[i].inverse();
       const double reach2 = std::pow(Kernel::support * (1.0 + opt_.neighbour_skin), 2);
@@ -616,6 +618,12 @@ TimeStepVote ParticleSystem<dim>::stable_time_step() const {
     const double dt_acc = a > 0 ? opt_.cfl * std::sqrt(h / a)
                                 : std::numeric_limits<double>::infinity();
     if (dt_acc < vote.dt) vote = {dt_acc, "acceleration", long(i)};
+    // in expansion the density may fall by at most a fraction cfl of itself in a step: there c and
+    // the viscous signal vanish, and nothing else keeps an expansion into vacuum from driving rho
+    // through zero (in compression the CFL limit with the viscous signal holds)
+    const double rate = std::max(-r_.drho[i], 0.0);
+    const double dt_rho = rate > 0 ? opt_.cfl * p_.rho[i] / rate : std::numeric_limits<double>::infinity();
+    if (dt_rho < vote.dt) vote = {dt_rho, "density rate", long(i)};
   }
   return vote;
 }
@@ -691,7 +699,8 @@ void ParticleSystem<dim>::restore(const Snapshot<dim>& s) {
   search_.set_lists(s.lists);
   build_pair_index();
   if (opt_.asph) {
-    if (s.h_lo.size() != p_.n_real || s.h_hi.size() != p_.n_real || s.H_at_build.size() != p_.n_real)
+    if (s.h_lo.size() != p_.n_real || s.h_hi.size() != p_.n_real ||
+        (prune_to_ellipses() && s.H_at_build.size() != p_.n_real))
       throw std::invalid_argument("restart: the checkpoint lacks the ASPH eigenvalue ranges or list tensors");
     h_lo_ = s.h_lo;
     H_at_build_ = s.H_at_build;

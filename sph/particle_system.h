@@ -124,7 +124,8 @@ public:
   /// Evaluate the rates of the initial state (call once before the first advance()).
   void initialise();
 
-  /// The largest stable step: CFL on h / (c_L + viscous signal) and sqrt(h / |a|).
+  /// The largest stable step: CFL on h / (c_L + viscous signal), sqrt(h / |a|), and, in
+  /// expansion, rho / |drho/dt| (each times the Courant number).
   TimeStepVote stable_time_step() const;
 
   /// One leapfrog (kick–drift–kick) step; rates at the end of the step are evaluated once.
@@ -228,6 +229,7 @@ private:
   std::vector<double> g_norm_at_build_; ///< |G_at_build|_2 = 1 / smallest eigenvalue of H there
   /// ASPH: the inverses of H_at_build_ (after a build or a restore).
   void invert_build_tensors();
+  bool prune_to_ellipses() const { return opt_.asph && !opt_.ideal_h; }
 
   // the half-step state of the leapfrog
   std::vector<Vec<dim>> v_half_;

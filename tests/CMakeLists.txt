@@ -97,3 +97,9 @@ endif()
 add_executable(fem_tests test_fem.cc)
 target_link_libraries(fem_tests PRIVATE fem GTest::gtest_main)
 gtest_discover_tests(fem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# the stability suite: stiff and extreme cases
+add_executable(stability_tests test_stability.cc)
+target_link_libraries(stability_tests PRIVATE simulation GTest::gtest_main)
+target_compile_definitions(stability_tests PRIVATE IMPACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(stability_tests PROPERTIES LABELS stability DISCOVERY_TIMEOUT 60)

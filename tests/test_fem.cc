@@ -34,8 +34,8 @@ template <int dim>
 void strip(fem::Solid<dim>& solid, double length, double height, unsigned nx, unsigned ny,
            const fem::Vec<dim>& velocity) {
   if constexpr (dim == 2)
-    dealii::GridGenerator::subdivided_hyper_rectangle(solid.triangulation(), {nx, ny},
-                                                      dealii::Point<2>(0, 0), dealii::Point<2>(length, height));
+    dealii::GridGenerator::subdivided_hyper_rectangle(
+        solid.triangulation(), {nx, ny}, dealii::Point<2>(0, 0), dealii::Point<2>(length, height));
   solid.setup({{0, velocity, 0.0}});
 }
 
@@ -46,21 +46,24 @@ TEST(FemSolid, PatchTestUniformStrainRateGivesUniformStress) {
   // the same pressure, and the interior nodes feel no net force
   fem::Solid<2> solid({elastic(7850, 4000, 80e9)}, {}, {});
   auto& tria = solid.triangulation();
-  dealii::GridGenerator::subdivided_hyper_rectangle(tria, {4, 4}, dealii::Point<2>(0, 0), dealii::Point<2>(1, 1));
+  dealii::GridGenerator::subdivided_hyper_rectangle(tria, {4, 4}, dealii::Point<2>(0, 0),
+                                                    dealii::Point<2>(1, 1));
   dealii::GridTools::distort_random(0.25, tria, /*keep_boundary=*/true, /*seed=*/7);
   solid.setup({{0, fem::Vec<2>::Zero(), 0.0}});
   solid.initialise();
   Eigen::Matrix2d L;
   L << 1e-3, 4e-4, -2e-4, -5e-4;
   std::vector<fem::Vec<2>> v(solid.n_nodes());
-  for (std::size_t k = 0; k < v.size(); ++k) v[k] = L * solid.positions()[k];
+  for (std::size_t k = 0; k < v.size(); ++k)
+    v[k] = L * solid.positions()[k];
   solid.move_nodes(v, 1e-3);
   const Mat3 s0 = solid.qp_history(0, 0).s;
   ASSERT_GT(s0.norm(), 1e5);
   for (std::size_t c = 0; c < solid.n_cells(); ++c) {
     // (round-off of the volume, at the scale of the bulk modulus rho0 c0^2)
     EXPECT_NEAR(solid.pressure(c), solid.pressure(0), 1e-12 * 7850 * 4000 * 4000);
-    for (int q = 0; q < 4; ++q) EXPECT_LT((solid.qp_history(c, q).s - s0).norm(), 1e-9 * s0.norm()) << c << " " << q;
+    for (int q = 0; q < 4; ++q)
+      EXPECT_LT((solid.qp_history(c, q).s - s0).norm(), 1e-9 * s0.norm()) << c << " " << q;
   }
   // interior nodes: |a| m against the boundary nodes' forces
   double interior = 0, boundary = 0;
@@ -77,11 +80,13 @@ TEST(FemSolid, PatchTestUniformStrainRateGivesUniformStress) {
 
 TEST(FemSolid, RigidRotationOfAPrestressedElementKeepsItsStressInvariants) {
   fem::Solid<2> solid({elastic(7850, 4000, 80e9)}, {}, {});
-  dealii::GridGenerator::hyper_rectangle(solid.triangulation(), dealii::Point<2>(-0.5, -0.5), dealii::Point<2>(0.5, 0.5));
+  dealii::GridGenerator::hyper_rectangle(solid.triangulation(), dealii::Point<2>(-0.5, -0.5),
+                                         dealii::Point<2>(0.5, 0.5));
   solid.setup({{0, fem::Vec<2>::Zero(), 0.0}});
   Mat3 s0;
   s0 << 2e8, 1e8, 0, 1e8, -0.5e8, 0, 0, 0, -1.5e8;
-  for (int q = 0; q < 4; ++q) solid.qp_history(0, q).s = s0;
+  for (int q = 0; q < 4; ++q)
+    solid.qp_history(0, q).s = s0;
   solid.initialise();
   const double p0 = solid.pressure(0);
   // a quarter turn in 400 steps, each step the exact rotation increment of the nodes
@@ -90,7 +95,8 @@ TEST(FemSolid, RigidRotationOfAPrestressedElementKeepsItsStressInvariants) {
   const Eigen::Rotation2Dd R(dtheta);
   for (int n = 0; n < steps; ++n) {
     std::vector<fem::Vec<2>> v(solid.n_nodes());
-    for (std::size_t k = 0; k < v.size(); ++k) v[k] = (R * solid.positions()[k] - solid.positions()[k]) / dt;
+    for (std::size_t k = 0; k < v.size(); ++k)
+      v[k] = (R * solid.positions()[k] - solid.positions()[k]) / dt;
     solid.move_nodes(v, dt);
   }
   Mat3 Q = Mat3::Identity();
@@ -108,20 +114,25 @@ TEST(FemSolid, RigidRotationOfAPrestressedElementKeepsItsStressInvariants) {
 namespace {
 
 /// A strip under uniaxial strain along x: frictionless walls at y = 0 and y = height, a rigid
-/// wall at x = 0, the strip [0, length] moving at -v0 into it (a piston at v0, seen from the piston).
+/// wall at x = 0, the strip [0, length] moving at -v0 into it (a piston at v0, seen from the
+/// piston).
 struct UniaxialBar {
   fem::Solid<2> solid;
   std::vector<double> x0; ///< each element's initial centroid x (the Lagrangian coordinate)
   double length;
 
-  UniaxialBar(materials::Material m, double length_, unsigned n, double v0, fem::FemOptions opt = {})
+  UniaxialBar(materials::Material m, double length_, unsigned n, double v0,
+              fem::FemOptions opt = {})
       : solid({std::move(m)}, opt,
-              {{fem::Vec<2>(0, 0), fem::Vec<2>(1, 0)}, {fem::Vec<2>(0, 0), fem::Vec<2>(0, 1)}, {fem::Vec<2>(0, length_ / n), fem::Vec<2>(0, -1)}}),
+              {{fem::Vec<2>(0, 0), fem::Vec<2>(1, 0)},
+               {fem::Vec<2>(0, 0), fem::Vec<2>(0, 1)},
+               {fem::Vec<2>(0, length_ / n), fem::Vec<2>(0, -1)}}),
         length(length_) {
     strip<2>(solid, length, length / n, n, 1, fem::Vec<2>(-v0, 0));
     for (std::size_t c = 0; c < solid.n_cells(); ++c) {
       double x = 0;
-      for (int node : solid.cell_nodes(c)) x += solid.positions()[node][0] / 4;
+      for (int node : solid.cell_nodes(c))
+        x += solid.positions()[node][0] / 4;
       x0.push_back(x);
     }
     solid.initialise();
@@ -136,7 +147,9 @@ struct UniaxialBar {
   }
 
   /// sigma_xx of element c (tension positive)
-  double sigma_xx(std::size_t c) const { return solid.mean_deviatoric_stress(c)(0, 0) - solid.pressure(c); }
+  double sigma_xx(std::size_t c) const {
+    return solid.mean_deviatoric_stress(c)(0, 0) - solid.pressure(c);
+  }
 
   /// The largest Lagrangian coordinate where the compression exceeds `level`.
   double front(double level) const {
@@ -155,7 +168,8 @@ TEST(FemSolid, ElasticWaveInABarArrivesAtLOverCL) {
   fem::FemOptions no_viscosity;
   no_viscosity.q_linear = no_viscosity.q_quadratic = 0;
   UniaxialBar bar(elastic(rho0, c0, G), L, 400, v0, no_viscosity);
-  // the free end's node: its velocity turns from -v0 to +v0 when the compression wave reflects there
+  // the free end's node: its velocity turns from -v0 to +v0 when the compression wave reflects
+  // there
   std::size_t end = 0;
   for (std::size_t k = 0; k < bar.solid.n_nodes(); ++k)
     if (bar.solid.positions()[k][0] > bar.solid.positions()[end][0]) end = k;
@@ -169,7 +183,8 @@ TEST(FemSolid, ElasticWaveInABarArrivesAtLOverCL) {
     if (arrival == 0 && bar.solid.velocities()[end][0] > 0) arrival = t;
     worst = std::max(worst, std::abs(bar.solid.totals().total() - e0) / e0);
   }
-  std::printf("elastic bar: arrival %.4g us, L/c_L %.4g us, energy error %.2e\n", arrival * 1e6, t_a * 1e6, worst);
+  std::printf("elastic bar: arrival %.4g us, L/c_L %.4g us, energy error %.2e\n", arrival * 1e6,
+              t_a * 1e6, worst);
   EXPECT_NEAR(arrival, t_a, 0.02 * t_a);
   // No viscosity. The leapfrog's own energy (Solid::totals) stays within 1e-5 until the wave
   // nears the wall again; what is lost goes at the rigid wall (the first node's inelastic stop, and
@@ -178,8 +193,8 @@ TEST(FemSolid, ElasticWaveInABarArrivesAtLOverCL) {
 }
 
 TEST(FemSolid, CopperPistonElasticPrecursorAndHel) {
-  // REFERENCES: Cu, Mie-Gruneisen (8930, 3940, s 1.49, Gamma0 2), G 45 GPa, Y0 90 MPa, piston 20 m/s:
-  // precursor c_L = 4716 m/s, HEL = (K + 4G/3) / (2G) Y0 = 198.6 MPa
+  // REFERENCES: Cu, Mie-Gruneisen (8930, 3940, s 1.49, Gamma0 2), G 45 GPa, Y0 90 MPa, piston 20
+  // m/s: precursor c_L = 4716 m/s, HEL = (K + 4G/3) / (2G) Y0 = 198.6 MPa
   materials::Material cu;
   cu.name = "copper";
   cu.density = 8930;
@@ -200,8 +215,9 @@ TEST(FemSolid, CopperPistonElasticPrecursorAndHel) {
   ASSERT_GT(plateau.size(), 10u);
   std::nth_element(plateau.begin(), plateau.begin() + long(plateau.size() / 2), plateau.end());
   const double hel = plateau[plateau.size() / 2];
-  std::printf("copper piston: precursor %.1f m/s (4716), HEL %.2f MPa (198.6), %zu plateau elements\n", speed,
-              hel * 1e-6, plateau.size());
+  std::printf(
+      "copper piston: precursor %.1f m/s (4716), HEL %.2f MPa (198.6), %zu plateau elements\n",
+      speed, hel * 1e-6, plateau.size());
   EXPECT_NEAR(speed, 4716, 0.03 * 4716);
   EXPECT_NEAR(hel, hel_expected, 0.03 * hel_expected);
 }

@@ -29,9 +29,12 @@ const fs::path dir = fs::temp_directory_path() / "impact_test_fem_scenes";
 /// The FE Taylor plate, shortened to `end` seconds, with its body's lines replaced by `body`.
 std::string scene_with_body(const std::string& name, const std::string& body, double end) {
   std::string text = read(std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_plate/fem.prm");
-  text = std::regex_replace(text, std::regex("set End time = [^\n]*"), "set End time = " + std::to_string(end));
-  text = std::regex_replace(text, std::regex("subsection Body 1[^]*?\nend\n"), "subsection Body 1\n" + body + "end\n");
-  text = std::regex_replace(text, std::regex("set Frame interval = [^\n]*"), "set Frame interval = 0");
+  text = std::regex_replace(text, std::regex("set End time = [^\n]*"),
+                            "set End time = " + std::to_string(end));
+  text = std::regex_replace(text, std::regex("subsection Body 1[^]*?\nend\n"),
+                            "subsection Body 1\n" + body + "end\n");
+  text =
+      std::regex_replace(text, std::regex("set Frame interval = [^\n]*"), "set Frame interval = 0");
   fs::create_directories(dir);
   const std::string path = (dir / name).string();
   std::ofstream(path) << text;
@@ -45,12 +48,14 @@ void write_msh(const std::string& path, double x0, double lx, double ly, int nx,
   out << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n" << (nx + 1) * (ny + 1) << "\n";
   for (int j = 0; j <= ny; ++j)
     for (int i = 0; i <= nx; ++i)
-      out << j * (nx + 1) + i + 1 << " " << 1e3 * (x0 + lx * i / nx) << " " << 1e3 * (ly * j / ny) << " 0\n";
+      out << j * (nx + 1) + i + 1 << " " << 1e3 * (x0 + lx * i / nx) << " " << 1e3 * (ly * j / ny)
+          << " 0\n";
   out << "$EndNodes\n$Elements\n" << nx * ny << "\n";
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const int a = j * (nx + 1) + i + 1;
-      out << j * nx + i + 1 << " 3 2 0 1 " << a << " " << a + 1 << " " << a + nx + 2 << " " << a + nx + 1 << "\n";
+      out << j * nx + i + 1 << " 3 2 0 1 " << a << " " << a + 1 << " " << a + nx + 2 << " "
+          << a + nx + 1 << "\n";
     }
   out << "$EndElements\n";
   std::ofstream(path) << out.str();
@@ -62,11 +67,15 @@ TEST(FemScenes, GmshMeshRunsLikeTheSameBlock) {
   const std::string common = "  set Material = 1\n  set Velocity = 0, -200\n";
   const auto block = scene_with_body("block.prm",
                                      "  set Shape = block\n  set Lower corner = -0.0038, 0\n"
-                                     "  set Size = 0.0076, 0.02546\n  set Elements = 10, 30\n" + common, 1e-5);
+                                     "  set Size = 0.0076, 0.02546\n  set Elements = 10, 30\n" +
+                                         common,
+                                     1e-5);
   write_msh((dir / "plate.msh").string(), -0.0038, 0.0076, 0.02546, 10, 30);
   const auto gmsh = scene_with_body("gmsh.prm",
                                     "  set Shape = mesh_file\n  set Mesh file = plate.msh\n"
-                                    "  set Mesh scale = 1e-3\n" + common, 1e-5);
+                                    "  set Mesh scale = 1e-3\n" +
+                                        common,
+                                    1e-5);
   auto run = [](const std::string& file, const std::string& out) {
     auto scene = io::read_scene(file);
     scene.output_dir = (dir / out).string();
@@ -81,7 +90,8 @@ TEST(FemScenes, GmshMeshRunsLikeTheSameBlock) {
   ASSERT_EQ(a.observables.size(), b.observables.size());
   for (std::size_t k = 0; k < a.observables.size(); ++k) {
     EXPECT_EQ(a.observables[k].first, b.observables[k].first);
-    EXPECT_NEAR(a.observables[k].second, b.observables[k].second, 1e-9 * std::abs(a.observables[k].second))
+    EXPECT_NEAR(a.observables[k].second, b.observables[k].second,
+                1e-9 * std::abs(a.observables[k].second))
         << a.observables[k].first;
   }
   // it deformed: the plate is shorter than it started
@@ -89,7 +99,8 @@ TEST(FemScenes, GmshMeshRunsLikeTheSameBlock) {
 }
 
 TEST(FemScenes, MissingOrBadMeshFileGetsAClearError) {
-  const auto missing = scene_with_body("missing.prm", "  set Shape = mesh_file\n  set Mesh file = nowhere.msh\n", 1e-6);
+  const auto missing = scene_with_body(
+      "missing.prm", "  set Shape = mesh_file\n  set Mesh file = nowhere.msh\n", 1e-6);
   try {
     io::read_scene(missing);
     FAIL() << "a missing mesh file was accepted";
@@ -98,7 +109,8 @@ TEST(FemScenes, MissingOrBadMeshFileGetsAClearError) {
     EXPECT_NE(std::string(e.what()).find("nowhere.msh"), std::string::npos) << e.what();
   }
   std::ofstream((dir / "junk.msh").string()) << "this is not a mesh\n";
-  const auto junk = scene_with_body("junk.prm", "  set Shape = mesh_file\n  set Mesh file = junk.msh\n", 1e-6);
+  const auto junk =
+      scene_with_body("junk.prm", "  set Shape = mesh_file\n  set Mesh file = junk.msh\n", 1e-6);
   auto scene = io::read_scene(junk);
   scene.output_dir = (dir / "junk").string();
   scene.quiet = true;
@@ -112,9 +124,11 @@ TEST(FemScenes, MissingOrBadMeshFileGetsAClearError) {
 
 TEST(FemScenes, RestartContinuesBitwise) {
   // 2N steps in one run equal N steps, a checkpoint, and N more from it
-  const auto file = scene_with_body("restart.prm",
-                                    "  set Shape = block\n  set Lower corner = -0.0038, 0\n  set Size = 0.0076, 0.02546\n"
-                                    "  set Elements = 10, 30\n  set Material = 1\n  set Velocity = 0, -200\n", 1e-4);
+  const auto file = scene_with_body(
+      "restart.prm",
+      "  set Shape = block\n  set Lower corner = -0.0038, 0\n  set Size = 0.0076, 0.02546\n"
+      "  set Elements = 10, 30\n  set Material = 1\n  set Velocity = 0, -200\n",
+      1e-4);
   auto run = [&](long steps, const std::string& out, const std::string& restart) {
     auto scene = io::read_scene(file, {"Time/Maximum steps=" + std::to_string(steps)});
     scene.output_dir = (dir / out).string();
@@ -141,5 +155,6 @@ TEST(FemScenes, RestartContinuesBitwise) {
   EXPECT_TRUE(same(a.qp_s, b.qp_s));
   EXPECT_TRUE(same(a.qp_eps_p, b.qp_eps_p));
   // a particle checkpoint is not an FE one
-  EXPECT_THROW(io::read_checkpoint<2>((dir / "whole" / "checkpoint.h5").string()), io::CheckpointError);
+  EXPECT_THROW(io::read_checkpoint<2>((dir / "whole" / "checkpoint.h5").string()),
+               io::CheckpointError);
 }

@@ -1,0 +1,125 @@
+/**
+ * @file tests/test_stability.cc
+ * @brief The stability suite (CTest label `stability`): stiff and extreme cases. Each asserts no
+ *        non-finite value (the run completes: the guard checks every step), its energy bound,
+ *        momentum to round-off, no pairing (the smallest pair distance over the spacing stays above
+ *        a floor) and a time step that does not collapse (the scene's `Minimum time step fraction`
+ *        stops the run otherwise). The measured figures are printed for the README's table.
+ */
+#include "apps/fem_simulation.h"
+#include "apps/simulation.h"
+#include "io/parameters.h"
+#include "problems/builders.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <limits>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string src = IMPACT_SOURCE_DIR;
+
+problems::Scene scene_of(const std::string& file, const std::vector<std::string>& overrides = {}) {
+  auto scene = io::read_scene(src + "/" + file, overrides);
+  scene.output_dir =
+      (fs::temp_directory_path() / "impact_stability" / (scene.name + "_" + scene.variant))
+          .string();
+  scene.quiet = true;
+  scene.write_frames = false;
+  return scene;
+}
+
+/// The smallest distance between two real particles, over the first body's spacing.
+double smallest_pair_distance(const sph::Particles<2>& p, double spacing) {
+  sph::NeighbourSearch<2> search;
+  std::vector<sph::Vec<2>> x(p.x.begin(), p.x.begin() + long(p.n_real));
+  search.build(x, x.size(), spacing);
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (int j : search.neighbours(i))
+      d = std::min(d, (x[i] - x[std::size_t(j)]).norm());
+  return d / spacing;
+}
+
+struct Measured {
+  io::RunSummary summary;
+  double pair_floor;
+  double rho_min, rho_median, rho_max;
+  double energy_end; ///< kinetic + internal at the end [J per m of depth]
+};
+
+Measured run_sph(const problems::Scene& scene) {
+  app::Simulation<2> sim(scene);
+  sim.run();
+  const auto& p = sim.system().particles();
+  std::vector<double> rho(p.rho.begin(), p.rho.begin() + long(p.n_real));
+  std::sort(rho.begin(), rho.end());
+  const double spacing = problems::body_spacing(scene.bodies[0]);
+  Measured m{sim.summary(), smallest_pair_distance(p, spacing), rho.front(), rho[rho.size() / 2],
+             rho.back(),    sim.system().totals().total()};
+  std::printf("%s: %ld steps, energy %.2e, momentum %.2e, smallest pair distance %.3f dx, rho %.4g "
+              "/ %.4g / %.4g "
+              "(min / median / max)\n",
+              scene.name.c_str(), m.summary.steps, m.summary.energy_rel, m.summary.momentum_rel,
+              m.pair_floor, m.rho_min, m.rho_median, m.rho_max);
+  return m;
+}
+
+} // namespace
+
+TEST(Stability, VeryStiffSolidOverThousandsOfSteps) {
+  // bulk modulus 100x steel's: c0 = 45 km/s, a CFL step of 8 ns, 10^4 steps
+  const auto m = run_sph(scene_of("problems/stability/stiff_blocks.prm"));
+  EXPECT_EQ(m.summary.status, "completed");
+  EXPECT_GT(m.summary.steps, 5000);
+  EXPECT_LT(m.summary.energy_rel, 1e-3);
+  EXPECT_LT(m.summary.momentum_rel, 1e-12);
+  EXPECT_GT(m.pair_floor, 0.5);
+}
+
+TEST(Stability, ImpactAt12KmPerSecondIntoTheHotExpandedRegime) {
+  // The coarse penetration scene at twice its speed: the Tillotson states go past E_cv. With
+  // variable h the vapour's h grows 11x, it keeps its strength at 1/125 of rho0, and the energy
+  // runs away (7.98 at 1.6 us, stopped by the time-step floor): h is not limited yet for scalar
+  // SPH, so this case runs with a fixed h.
+  const auto m = run_sph(
+      scene_of("problems/plate_penetration/sph_coarse.prm",
+               {"Body 1/Velocity=0, -12000", "Time/End time=1e-5",
+                "Time/Minimum time step fraction=0.05", "SPH/Variable smoothing length=false"}));
+  EXPECT_EQ(m.summary.status, "completed");
+  EXPECT_LT(m.summary.energy_rel, 1e-3);
+  EXPECT_LT(m.summary.momentum_rel, 1e-12);
+  EXPECT_GT(m.pair_floor, 0.05);
+}
+
+TEST(Stability, GasExpandingIntoVacuum) {
+  const auto m = run_sph(scene_of("problems/stability/gas_expansion.prm"));
+  EXPECT_EQ(m.summary.status, "completed");
+  // The front falls from 1 to 2e-7; the bulk to 0.073 (median) by t = 3, after which every particle
+  // has lost its neighbours and flies ballistically with the density it had (so a longer run
+  // changes nothing: t = 30 gives the same energy to all digits).
+  EXPECT_LT(m.rho_min, 0.01);
+  EXPECT_LT(m.rho_median, 0.1);
+  EXPECT_GT(m.rho_min, 0.0);
+  EXPECT_LT(m.summary.energy_rel, 1e-3);
+  EXPECT_LT(m.summary.momentum_rel, 1e-12);
+  EXPECT_GT(m.pair_floor, 0.5);
+}
+
+TEST(Stability, ElasticBodyBreathingForThousandsOfPeriods) {
+  // period 2 L / c_L ~ 3.6 us: 8 ms is over 2000 periods. It starts at rest with e = 0, so the
+  // energy is measured against the strain energy of its 1 % compression, K eps^2 / 2 x area.
+  const auto m = run_sph(scene_of("problems/stability/elastic_breathing.prm"));
+  EXPECT_EQ(m.summary.status, "completed");
+  EXPECT_GT(m.summary.steps, 50000);
+  const double strain_energy = 0.5 * 7771.5 * 3630.0 * 3630.0 * 0.01 * 0.01 * (0.01 * 0.01);
+  std::printf("breathing: energy drift %.2e of the initial strain energy\n",
+              std::abs(m.energy_end) / strain_energy);
+  EXPECT_LT(std::abs(m.energy_end), 1e-2 * strain_energy);
+  EXPECT_LT(m.summary.momentum_rel, 1e-12);
+  EXPECT_GT(m.pair_floor, 0.5);
+}
