@@ -123,3 +123,50 @@ TEST(Stability, ElasticBodyBreathingForThousandsOfPeriods) {
   EXPECT_LT(m.summary.momentum_rel, 1e-12);
   EXPECT_GT(m.pair_floor, 0.5);
 }
+
+namespace {
+
+/// Final height of the Taylor plate to 30 us at Courant number `cfl`, or a negative value if the
+/// run does not complete or its energy error passes 1e-2.
+double taylor_height(const std::string& variant, double cfl) {
+  auto scene = scene_of("problems/taylor_plate/" + variant + ".prm",
+                        {"Time/End time=3e-5", "Time/CFL=" + std::to_string(cfl)});
+  scene.output_dir += "_cfl";
+  try {
+    const auto s = app::run_scene(scene);
+    if (s.status != "completed" || !(s.energy_rel < 1e-2)) return -1;
+    return s.observables[0].second;
+  } catch (const app::RunError&) {
+    return -1;
+  }
+}
+
+/// The largest Courant number in [lo, hi] (bisection, `iterations` halvings) whose run completes,
+/// keeps its energy within 1e-2 and its height within 1 % of the run at `reference` CFL.
+double largest_stable_cfl(const std::string& variant, double reference, double lo, double hi,
+                          int iterations) {
+  const double h_ref = taylor_height(variant, reference);
+  auto stable = [&](double cfl) {
+    const double h = taylor_height(variant, cfl);
+    return h > 0 && std::abs(h - h_ref) < 0.01 * h_ref;
+  };
+  if (stable(hi)) return hi;
+  for (int k = 0; k < iterations; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (stable(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+} // namespace
+
+TEST(Stability, LargestStableCourantNumberOnTheTaylorPlate) {
+  for (const auto& [variant, reference] :
+       {std::pair{std::string("sph"), 0.3}, std::pair{std::string("asph"), 0.3},
+        std::pair{std::string("fem"), 0.5}}) {
+    const double cfl = largest_stable_cfl(variant, reference, reference, 1.0, 5);
+    std::printf("Taylor plate %s: largest stable CFL %.3f (default %.2f)\n", variant.c_str(), cfl,
+                reference);
+    EXPECT_GT(cfl, reference) << variant; // the default keeps a margin
+  }
+}
