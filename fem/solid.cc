@@ -439,27 +439,26 @@ void Solid<dim>::check_finite() const {
 }
 
 template <int dim>
+template <class T>
+T Solid<dim>::qp_mean(std::size_t c, T QuadraturePointHistory::*field) const {
+  T sum = history(c, 0).*field;
+  for (int q = 1; q < qpoints_per_cell; ++q) sum += history(c, q).*field;
+  return sum / double(qpoints_per_cell);
+}
+
+template <int dim>
 Mat3 Solid<dim>::mean_deviatoric_stress(std::size_t c) const {
-  Mat3 s = Mat3::Zero();
-  for (int q = 0; q < qpoints_per_cell; ++q)
-    s += history(c, q).s / qpoints_per_cell;
-  return s;
+  return qp_mean(c, &QuadraturePointHistory::s);
 }
 
 template <int dim>
 double Solid<dim>::mean_plastic_strain(std::size_t c) const {
-  double e = 0;
-  for (int q = 0; q < qpoints_per_cell; ++q)
-    e += history(c, q).eps_p / qpoints_per_cell;
-  return e;
+  return qp_mean(c, &QuadraturePointHistory::eps_p);
 }
 
 template <int dim>
 double Solid<dim>::mean_temperature(std::size_t c) const {
-  double t = 0;
-  for (int q = 0; q < qpoints_per_cell; ++q)
-    t += history(c, q).T / qpoints_per_cell;
-  return t;
+  return qp_mean(c, &QuadraturePointHistory::T);
 }
 
 template <int dim>

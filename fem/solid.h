@@ -163,6 +163,9 @@ class Solid {
   /// step just taken (0 for the initial state: no increments, forces of the present stress).
   void compute_forces(double dt);
   void apply_walls(double dt);
+  /// The mean of one history field over cell c's Gauss points.
+  template <class T>
+  T qp_mean(std::size_t c, T QuadraturePointHistory::*field) const;
   /// The Gauss-point history of cell c (CellDataStorage).
   QuadraturePointHistory& history(std::size_t c, int q) const {
     return *qp_[c * qpoints_per_cell + q];
