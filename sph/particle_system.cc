@@ -107,6 +107,34 @@ ParticleSystem<dim>::ParticleSystem(std::vector<materials::Material> materials,
 }
 
 template <int dim>
+void ParticleSystem<dim>::add_particles(const Particles<dim>& more) {
+  const std::size_t n0 = p_.n_real, k = more.size();
+  for (std::size_t i = 0; i < k; ++i)
+    if (more.material[i] < 0 || more.material[i] >= int(materials_.size()))
+      throw std::invalid_argument("added particle " + std::to_string(i) + " has material id " +
+                                  std::to_string(more.material[i]) + ", but the scene has " +
+                                  std::to_string(materials_.size()) + " materials");
+  if (k == 0) return;
+  p_.resize(n0); // drop the ghosts
+  p_.resize(n0 + k);
+  if (opt_.asph) p_.H.resize(n0 + k);
+  for (std::size_t i = 0; i < k; ++i) {
+    p_.assign(n0 + i, more, i);
+    if (opt_.asph) p_.H[n0 + i] = more.H.empty() ? MatD<dim>(more.h[i] * MatD<dim>::Identity()) : more.H[i];
+  }
+  p_.n_real = n0 + k;
+  r_.resize(p_.n_real);
+  if (opt_.asph) {
+    r_.resize_tensor(p_.n_real);
+    h_lo_.resize(p_.n_real);
+    h_hi_.resize(p_.n_real);
+    for (std::size_t i = n0; i < p_.n_real; ++i) limit_tensor(i);
+  }
+  x_at_build_.clear(); // the lists and the ghost set are rebuilt
+  compute_rates();
+}
+
+template <int dim>
 void ParticleSystem<dim>::limit_tensor(std::size_t i) {
   const auto [lo, hi] = limit_smoothing_tensor<dim>(p_.H[i], p_.h[i], opt_.limits);
   h_lo_[i] = lo;

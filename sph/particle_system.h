@@ -124,6 +124,11 @@ public:
   /// Evaluate the rates of the initial state (call once before the first advance()).
   void initialise();
 
+  /// Add real particles between steps (the coupling's converted elements): they join the state as
+  /// given (ASPH: their H, or h I if they carry none), the lists are rebuilt, and the rates of the
+  /// whole set are evaluated again at the present state. The system may have started empty.
+  void add_particles(const Particles<dim>& more);
+
   /// The largest stable step: CFL on h / (c_L + viscous signal), sqrt(h / |a|), and, in
   /// expansion, rho / |drho/dt| (each times the Courant number).
   TimeStepVote stable_time_step() const;

@@ -66,21 +66,24 @@ struct Particles {
   }
 
   /// Copy particle `from` into slot `to` (used to make ghosts).
-  void copy(std::size_t from, std::size_t to) {
-    x[to] = x[from];
-    v[to] = v[from];
-    rho[to] = rho[from];
-    e[to] = e[from];
-    h[to] = h[from];
-    s[to] = s[from];
-    m[to] = m[from];
-    eps_p[to] = eps_p[from];
-    T[to] = T[from];
-    material[to] = material[from];
-    origin[to] = origin[from];
-    p[to] = p[from];
-    c[to] = c[from];
-    if (!H.empty()) H[to] = H[from];
+  void copy(std::size_t from, std::size_t to) { assign(to, *this, from); }
+
+  /// Slot `to` takes particle `from` of `src` (H only if both carry it).
+  void assign(std::size_t to, const Particles& src, std::size_t from) {
+    x[to] = src.x[from];
+    v[to] = src.v[from];
+    rho[to] = src.rho[from];
+    e[to] = src.e[from];
+    h[to] = src.h[from];
+    s[to] = src.s[from];
+    m[to] = src.m[from];
+    eps_p[to] = src.eps_p[from];
+    T[to] = src.T[from];
+    material[to] = src.material[from];
+    origin[to] = src.origin[from];
+    p[to] = src.p[from];
+    c[to] = src.c[from];
+    if (!H.empty() && !src.H.empty()) H[to] = src.H[from];
   }
 };
 
