@@ -110,6 +110,9 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
                   &dt_cell_, &dt_cell0_})
     v->assign(n, 0.0);
   cell_force_.resize(n);
+  alive_.assign(n, 1);
+  node_mass_share_.assign(n, {});
+  qp_mass_.assign(n, {});
   qp_data_.initialize(tria_.begin_active(), tria_.end(), qpoints_per_cell);
   qp_.resize(n * qpoints_per_cell);
 
@@ -147,8 +150,11 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
                                " of the initial mesh has a non-positive Jacobian",
                            long(c));
       volume += dv;
-      for (int a = 0; a < nodes_per_cell; ++a)
+      qp_mass_[c][q] = mat.density * dv;
+      for (int a = 0; a < nodes_per_cell; ++a) {
         m_[cell_nodes_[c][a]] += mat.density * ref_value_[q][a] * dv;
+        node_mass_share_[c][a] += mat.density * ref_value_[q][a] * dv;
+      }
     }
     volume_[c] = volume;
     mass_[c] = mat.density * volume;
@@ -175,6 +181,7 @@ void Solid<dim>::compute_forces(double dt) {
   std::vector<std::string> why(1);
 #pragma omp parallel for schedule(static) reduction(min : first_bad)
   for (long c = 0; c < n; ++c) {
+    if (!alive_[c]) continue; // its forces were zeroed when it was removed
     const auto& nodes = cell_nodes_[c];
     std::array<Vec<dim>, nodes_per_cell> X, V;
     for (int a = 0; a < nodes_per_cell; ++a) {
@@ -347,7 +354,8 @@ template <int dim>
 StepVote Solid<dim>::stable_time_step() const {
   StepVote vote{std::numeric_limits<double>::infinity(), "none", -1};
   for (std::size_t c = 0; c < dt_cell_.size(); ++c)
-    if (opt_.cfl * dt_cell_[c] < vote.dt) vote = {opt_.cfl * dt_cell_[c], "element CFL", long(c)};
+    if (alive_[c] && opt_.cfl * dt_cell_[c] < vote.dt)
+      vote = {opt_.cfl * dt_cell_[c], "element CFL", long(c)};
   return vote;
 }
 
@@ -366,14 +374,67 @@ FemTotals<dim> Solid<dim>::totals() const {
     t.kinetic += 0.5 * m_[k] * vm.dot(2.0 * v_[k] - vm);
   }
   for (std::size_t c = 0; c < mass_.size(); ++c)
-    t.internal += mass_[c] * e_[c];
+    if (alive_[c]) t.internal += mass_[c] * e_[c];
   return t;
 }
 
 template <int dim>
+std::size_t Solid<dim>::n_alive() const {
+  return std::size_t(std::count(alive_.begin(), alive_.end(), 1));
+}
+
+template <int dim>
+auto Solid<dim>::gauss_points(std::size_t c) const -> std::array<GaussPoint, qpoints_per_cell> {
+  std::array<GaussPoint, qpoints_per_cell> out;
+  for (int q = 0; q < qpoints_per_cell; ++q) {
+    auto& g = out[q];
+    g.x = Vec<dim>::Zero();
+    g.v = Vec<dim>::Zero();
+    g.J = Eigen::Matrix<double, dim, dim>::Zero();
+    for (int a = 0; a < nodes_per_cell; ++a) {
+      const int k = cell_nodes_[c][a];
+      g.x += ref_value_[q][a] * x_[k];
+      g.v += ref_value_[q][a] * v_[k];
+      g.J += x_[k] * ref_grad_[q][a].transpose();
+    }
+    g.mass = qp_mass_[c][q];
+  }
+  return out;
+}
+
+template <int dim>
+double Solid<dim>::kinetic_share(std::size_t c) const {
+  double k = 0;
+  for (int a = 0; a < nodes_per_cell; ++a) {
+    const int n = cell_nodes_[c][a];
+    const Vec<dim>& vm = v_mid_.empty() ? v_[n] : v_mid_[n];
+    k += 0.5 * node_mass_share_[c][a] * vm.dot(2.0 * v_[n] - vm);
+  }
+  return k;
+}
+
+template <int dim>
+void Solid<dim>::remove_element(std::size_t c) {
+  if (!alive_[c]) return;
+  alive_[c] = 0;
+  for (auto& f : cell_force_[c])
+    f = Vec<dim>::Zero();
+  for (int a = 0; a < nodes_per_cell; ++a) {
+    const int k = cell_nodes_[c][a];
+    m_[k] -= node_mass_share_[c][a];
+    bool orphan = true;
+    for (const auto& [other, local] : node_cells_[k])
+      orphan = orphan && !alive_[other];
+    if (orphan) m_[k] = 0; // (only round-off was left)
+    if (!(m_[k] > 0)) a_[k] = Vec<dim>::Zero();
+  }
+}
+
+template <int dim>
 FemSnapshot<dim> Solid<dim>::snapshot() const {
-  FemSnapshot<dim> s{x_,      v_,       a_,         v_mid_,   volume_,   rho_, e_, p_, c_,    q_,
-                     length_, trace_d_, jac_ratio_, dt_cell_, dt_cell0_, {},   {}, {}, steps_};
+  FemSnapshot<dim> s{x_,        v_, a_, v_mid_,  volume_,  rho_,       e_,
+                     p_,        c_, q_, length_, trace_d_, jac_ratio_, dt_cell_,
+                     dt_cell0_, {}, {}, {},      m_,       alive_,     steps_};
   for (const auto* h : qp_) {
     s.qp_s.push_back(h->s);
     s.qp_eps_p.push_back(h->eps_p);
@@ -400,6 +461,8 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   check(s.qp_s.size(), nq, "Gauss-point values");
   check(s.qp_eps_p.size(), nq, "Gauss-point values");
   check(s.qp_T.size(), nq, "Gauss-point values");
+  check(s.node_mass.size(), nn, "node masses");
+  check(s.alive.size(), nc, "element flags");
   x_ = s.x;
   v_ = s.v;
   a_ = s.a;
@@ -415,6 +478,12 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   jac_ratio_ = s.jac_ratio;
   dt_cell_ = s.dt_cell;
   dt_cell0_ = s.dt_cell0;
+  m_ = s.node_mass;
+  alive_ = s.alive;
+  for (std::size_t c = 0; c < nc; ++c)
+    if (!alive_[c])
+      for (auto& f : cell_force_[c])
+        f = Vec<dim>::Zero();
   for (std::size_t k = 0; k < nq; ++k) {
     qp_[k]->s = s.qp_s[k];
     qp_[k]->eps_p = s.qp_eps_p[k];
@@ -426,6 +495,7 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
 template <int dim>
 void Solid<dim>::check_finite() const {
   for (std::size_t c = 0; c < cell_nodes_.size(); ++c) {
+    if (!alive_[c]) continue;
     bool ok = std::isfinite(e_[c]) && std::isfinite(p_[c]) && rho_[c] > 0;
     for (int a = 0; a < nodes_per_cell && ok; ++a)
       ok = x_[cell_nodes_[c][a]].allFinite() && v_[cell_nodes_[c][a]].allFinite();
@@ -442,7 +512,8 @@ template <int dim>
 template <class T>
 T Solid<dim>::qp_mean(std::size_t c, T QuadraturePointHistory::*field) const {
   T sum = history(c, 0).*field;
-  for (int q = 1; q < qpoints_per_cell; ++q) sum += history(c, q).*field;
+  for (int q = 1; q < qpoints_per_cell; ++q)
+    sum += history(c, q).*field;
   return sum / double(qpoints_per_cell);
 }
 
@@ -492,6 +563,7 @@ void Solid<dim>::write_vtu(const std::string& path, double time, long step) {
   field("jacobian_ratio", [&](std::size_t c) { return jac_ratio_[c]; });
   field("time_step_ratio", [&](std::size_t c) { return time_step_ratio(c); });
   field("material", [&](std::size_t c) { return double(cell_material(c)); });
+  field("alive", [&](std::size_t c) { return double(alive_[c]); });
   for (int i = 0; i < 3; ++i)
     for (int j = i; j < 3; ++j)
       field(std::string("stress_") + "xyz"[i] + "xyz"[j] + "_Pa", [&, i, j](std::size_t c) {

@@ -94,6 +94,8 @@ struct FemSnapshot {
   std::vector<double> volume, rho, e, p, c, q, length, trace_d, jac_ratio, dt_cell, dt_cell0;
   std::vector<Mat3> qp_s;
   std::vector<double> qp_eps_p, qp_T;
+  std::vector<double> node_mass; ///< lumped masses (elements may have been removed)
+  std::vector<int> alive;
   long steps = 0;
 };
 
@@ -155,6 +157,24 @@ class Solid {
   double jacobian_ratio(std::size_t c) const { return jac_ratio_[c]; }
   double time_step_ratio(std::size_t c) const { return dt_cell_[c] / dt_cell0_[c]; }
 
+  // element removal (the coupling converts distorted elements into particles)
+  bool alive(std::size_t c) const { return alive_[c] != 0; }
+  std::size_t n_alive() const;
+  /// What a Gauss point of element c carries: position, velocity (interpolated from the nodes), its
+  /// share of the element's mass (rho0 dV0 of the point: sum_q m_q N_a(q) is the element's lumped
+  /// mass at node a, so momentum is kept exactly), and the Jacobian of the reference map there.
+  struct GaussPoint {
+    Vec<dim> x, v;
+    double mass;
+    Eigen::Matrix<double, dim, dim> J;
+  };
+  std::array<GaussPoint, qpoints_per_cell> gauss_points(std::size_t c) const;
+  /// Element c's share of the nodes' kinetic energy (in the form totals() counts).
+  double kinetic_share(std::size_t c) const;
+  /// Take element c out: it no longer adds mass, force or a time step; its nodes lose its lumped
+  /// mass, and a node left without live elements has none.
+  void remove_element(std::size_t c);
+
   /// Write the mesh as it is now to `path` (VTU, deal.II DataOut), atomically.
   void write_vtu(const std::string& path, double time, long step);
 
@@ -200,6 +220,10 @@ class Solid {
   std::vector<double> mass_, volume_, rho_, e_, p_, c_, q_, length_, trace_d_, jac_ratio_;
   std::vector<double> dt_cell_, dt_cell0_;
   std::vector<QuadraturePointHistory*> qp_;
+  std::vector<int> alive_; ///< 1 while the element counts
+  std::vector<std::array<double, nodes_per_cell>>
+      node_mass_share_;                                       ///< its lumped mass at each node
+  std::vector<std::array<double, qpoints_per_cell>> qp_mass_; ///< rho0 dV0 of each Gauss point
   std::vector<std::array<Vec<dim>, nodes_per_cell>> cell_force_;
   long steps_ = 0;
 };

@@ -316,6 +316,8 @@ void fem_fields(fem::FemSnapshot<dim>& s, Visit&& visit) {
   visit("gauss_points/s", s.qp_s);
   visit("gauss_points/eps_p", s.qp_eps_p);
   visit("gauss_points/T", s.qp_T);
+  visit("nodes/m", s.node_mass);
+  visit("elements/alive", s.alive);
 }
 } // namespace
 

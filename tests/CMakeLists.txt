@@ -103,3 +103,8 @@ add_executable(stability_tests test_stability.cc)
 target_link_libraries(stability_tests PRIVATE simulation GTest::gtest_main)
 target_compile_definitions(stability_tests PRIVATE IMPACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(stability_tests PROPERTIES LABELS stability DISCOVERY_TIMEOUT 60)
+
+# FE -> particle conversion
+add_executable(coupling_tests test_coupling.cc)
+target_link_libraries(coupling_tests PRIVATE coupling GTest::gtest_main)
+gtest_discover_tests(coupling_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

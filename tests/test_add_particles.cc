@@ -16,13 +16,15 @@ namespace {
 sph::Particles<2> slice(const sph::Particles<2>& p, std::size_t first, std::size_t last) {
   sph::Particles<2> out;
   out.resize(last - first);
-  for (std::size_t i = first; i < last; ++i) out.assign(i - first, p, i);
+  for (std::size_t i = first; i < last; ++i)
+    out.assign(i - first, p, i);
   out.n_real = last - first;
   return out;
 }
 
 sph::Particles<2> run(sph::ParticleSystem<2>& sys, int steps) {
-  for (int n = 0; n < steps; ++n) sys.advance(sys.stable_time_step().dt);
+  for (int n = 0; n < steps; ++n)
+    sys.advance(sys.stable_time_step().dt);
   return sys.particles();
 }
 
