@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace app {
@@ -106,19 +107,20 @@ FemSimulation<dim>::FemSimulation(const problems::Scene& scene, std::string effe
 
 template <int dim>
 problems::Observables measure_fem(const problems::Scene& scene, const fem::Solid<dim>& solid) {
-  Eigen::Matrix<double, dim, 1> lo = solid.positions()[0], hi = lo;
-  for (const auto& x : solid.positions()) {
+  // over the nodes that still carry mass (the nodes of converted elements only have none)
+  using V = Eigen::Matrix<double, dim, 1>;
+  V lo = V::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  double r = 0;
+  for (std::size_t k = 0; k < solid.n_nodes(); ++k) {
+    if (!(solid.nodal_masses()[k] > 0)) continue;
+    const V& x = solid.positions()[k];
     lo = lo.cwiseMin(x);
     hi = hi.cwiseMax(x);
+    if constexpr (dim == 3)
+      r = std::max(r, std::hypot(x[0] - scene.bodies[0].centre[0], x[2] - scene.bodies[0].centre[2]));
   }
   problems::Observables obs{{"final_height_m", hi[1] - lo[1]}, {"final_width_m", hi[0] - lo[0]}};
-  if constexpr (dim == 3) {
-    const auto& c = scene.bodies[0].centre;
-    double r = 0;
-    for (const auto& x : solid.positions())
-      r = std::max(r, std::hypot(x[0] - c[0], x[2] - c[2]));
-    obs.emplace_back("final_diameter_m", 2 * r);
-  }
+  if constexpr (dim == 3) obs.emplace_back("final_diameter_m", 2 * r);
   return obs;
 }
 

@@ -178,7 +178,6 @@ void Solid<dim>::compute_forces(double dt) {
   using MatD = Eigen::Matrix<double, dim, dim>;
   const long n = long(cell_nodes_.size());
   long first_bad = std::numeric_limits<long>::max();
-  std::vector<std::string> why(1);
 #pragma omp parallel for schedule(static) reduction(min : first_bad)
   for (long c = 0; c < n; ++c) {
     if (!alive_[c]) continue; // its forces were zeroed when it was removed
