@@ -106,8 +106,7 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
   const std::size_t n = tria_.n_active_cells();
   cell_nodes_.resize(n);
   part_.resize(n);
-  for (auto* v : {&mass_, &volume_, &rho_, &e_, &p_, &c_, &q_, &length_, &trace_d_, &jac_ratio_,
-                  &dt_cell_, &dt_cell0_})
+  for (auto* v : {&mass_, &volume_, &rho_, &e_, &p_, &c_, &jac_ratio_, &dt_cell_, &dt_cell0_})
     v->assign(n, 0.0);
   cell_force_.resize(n);
   alive_.assign(n, 1);
@@ -267,9 +266,6 @@ void Solid<dim>::compute_forces(double dt) {
     }
     volume_[c] = volume;
     rho_[c] = rho;
-    q_[c] = q_visc;
-    length_[c] = l;
-    trace_d_[c] = div;
     jac_ratio_[c] = det_lo / det_hi;
     const double c_l = std::sqrt(c_[c] * c_[c] + 4.0 * G / (3.0 * rho));
     const double qv =
@@ -431,9 +427,8 @@ void Solid<dim>::remove_element(std::size_t c) {
 
 template <int dim>
 FemSnapshot<dim> Solid<dim>::snapshot() const {
-  FemSnapshot<dim> s{x_,        v_, a_, v_mid_,  volume_,  rho_,       e_,
-                     p_,        c_, q_, length_, trace_d_, jac_ratio_, dt_cell_,
-                     dt_cell0_, {}, {}, {},      m_,       alive_,     steps_};
+  FemSnapshot<dim> s{x_,         v_,       a_,        v_mid_, volume_, rho_, e_, p_,     c_,
+                     jac_ratio_, dt_cell_, dt_cell0_, {},     {},      {},   m_, alive_, steps_};
   for (const auto* h : qp_) {
     s.qp_s.push_back(h->s);
     s.qp_eps_p.push_back(h->eps_p);
@@ -454,8 +449,7 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   for (const auto* v : {&s.x, &s.v, &s.a})
     check(v->size(), nn, "node values");
   if (!s.v_mid.empty()) check(s.v_mid.size(), nn, "node values");
-  for (const auto* v : {&s.volume, &s.rho, &s.e, &s.p, &s.c, &s.q, &s.length, &s.trace_d,
-                        &s.jac_ratio, &s.dt_cell, &s.dt_cell0})
+  for (const auto* v : {&s.volume, &s.rho, &s.e, &s.p, &s.c, &s.jac_ratio, &s.dt_cell, &s.dt_cell0})
     check(v->size(), nc, "element values");
   check(s.qp_s.size(), nq, "Gauss-point values");
   check(s.qp_eps_p.size(), nq, "Gauss-point values");
@@ -471,9 +465,6 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   e_ = s.e;
   p_ = s.p;
   c_ = s.c;
-  q_ = s.q;
-  length_ = s.length;
-  trace_d_ = s.trace_d;
   jac_ratio_ = s.jac_ratio;
   dt_cell_ = s.dt_cell;
   dt_cell0_ = s.dt_cell0;

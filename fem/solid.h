@@ -91,7 +91,7 @@ struct FemTotals {
 template <int dim>
 struct FemSnapshot {
   std::vector<Vec<dim>> x, v, a, v_mid;
-  std::vector<double> volume, rho, e, p, c, q, length, trace_d, jac_ratio, dt_cell, dt_cell0;
+  std::vector<double> volume, rho, e, p, c, jac_ratio, dt_cell, dt_cell0;
   std::vector<Mat3> qp_s;
   std::vector<double> qp_eps_p, qp_T;
   std::vector<double> node_mass; ///< lumped masses (elements may have been removed)
@@ -217,7 +217,7 @@ class Solid {
   // elements
   std::vector<std::array<int, nodes_per_cell>> cell_nodes_;
   std::vector<int> part_;
-  std::vector<double> mass_, volume_, rho_, e_, p_, c_, q_, length_, trace_d_, jac_ratio_;
+  std::vector<double> mass_, volume_, rho_, e_, p_, c_, jac_ratio_;
   std::vector<double> dt_cell_, dt_cell0_;
   std::vector<QuadraturePointHistory*> qp_;
   std::vector<int> alive_; ///< 1 while the element counts

@@ -18,7 +18,7 @@ constexpr const char* format_name = "impact-checkpoint-1";
 
 /// Closes an HDF5 handle at the end of its scope.
 class Handle {
-public:
+ public:
   Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
   ~Handle() {
     if (id_ >= 0) close_(id_);
@@ -28,16 +28,19 @@ public:
   operator hid_t() const { return id_; }
   bool valid() const { return id_ >= 0; }
 
-private:
+ private:
   hid_t id_;
   herr_t (*close_)(hid_t);
 };
 
 template <class T>
 hid_t native() {
-  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
-  else if constexpr (std::is_same_v<T, int>) return H5T_NATIVE_INT;
-  else return H5T_NATIVE_LONG;
+  if constexpr (std::is_same_v<T, double>)
+    return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, int>)
+    return H5T_NATIVE_INT;
+  else
+    return H5T_NATIVE_LONG;
 }
 
 /// The scalar type and the number of scalars in one element of a std::vector<E>.
@@ -68,7 +71,7 @@ struct Layout<std::array<int, 2>> {
 };
 
 class Writer {
-public:
+ public:
   explicit Writer(hid_t file) : file_(file) {}
 
   template <class E>
@@ -78,8 +81,8 @@ public:
     Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
     Handle plist(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
     H5Pset_create_intermediate_group(plist, 1);
-    Handle set(H5Dcreate2(file_, name.c_str(), native<typename L::Scalar>(), space, plist, H5P_DEFAULT,
-                          H5P_DEFAULT),
+    Handle set(H5Dcreate2(file_, name.c_str(), native<typename L::Scalar>(), space, plist,
+                          H5P_DEFAULT, H5P_DEFAULT),
                H5Dclose);
     if (!set.valid() || (!v.empty() && H5Dwrite(set, native<typename L::Scalar>(), H5S_ALL, H5S_ALL,
                                                 H5P_DEFAULT, v.data()) < 0))
@@ -97,16 +100,17 @@ public:
   template <class T>
   void attribute(const std::string& name, T value) {
     Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-    Handle attr(H5Acreate2(file_, name.c_str(), native<T>(), space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    Handle attr(H5Acreate2(file_, name.c_str(), native<T>(), space, H5P_DEFAULT, H5P_DEFAULT),
+                H5Aclose);
     H5Awrite(attr, native<T>(), &value);
   }
 
-private:
+ private:
   hid_t file_;
 };
 
 class Reader {
-public:
+ public:
   Reader(hid_t file, std::string path) : file_(file), path_(std::move(path)) {}
 
   [[noreturn]] void fail(const std::string& what) const {
@@ -129,7 +133,8 @@ public:
       fail("dataset " + name + " has " + std::to_string(dims[0]) + " rows, expected " +
            std::to_string(expected_rows));
     std::vector<E> v(dims[0]);
-    if (!v.empty() && H5Dread(set, native<typename L::Scalar>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+    if (!v.empty() &&
+        H5Dread(set, native<typename L::Scalar>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
       fail("cannot read dataset " + name + " (truncated file?)");
     return v;
   }
@@ -153,27 +158,69 @@ public:
     return value;
   }
 
-private:
+ private:
   hid_t file_;
   std::string path_;
 };
 
-} // namespace
+/// The header every checkpoint kind shares.
+struct Header {
+  std::string scene, method;
+  double time = 0;
+  long step = 0;
+};
 
-template <int dim>
-void write_checkpoint(const std::string& path, const Checkpoint<dim>& c) {
+/// Write a checkpoint of format `format` through a temporary file and a rename: the header, then
+/// whatever `body(Writer&)` adds.
+template <int dim, class Body>
+void write_file(const std::string& path, const char* format, const Header& h, Body&& body) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const std::string tmp = path + ".tmp";
   {
     Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     if (!file.valid()) throw CheckpointError("cannot create " + tmp);
     Writer w(file);
-    w.attribute("format", std::string(format_name));
-    w.attribute("scene", c.scene);
-    w.attribute("method", c.method);
+    w.attribute("format", std::string(format));
+    w.attribute("scene", h.scene);
+    w.attribute("method", h.method);
     w.attribute("dim", dim);
-    w.attribute("time_s", c.time);
-    w.attribute("step", c.step);
+    w.attribute("time_s", h.time);
+    w.attribute("step", h.step);
+    body(w);
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw CheckpointError("cannot flush " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+/// Open `path`, check it is a checkpoint of `format` (`what` names the kind in the error) and of
+/// this dimension, read its header, then hand the reader to `body(Reader&)`.
+template <int dim, class Body>
+Header read_file(const std::string& path, const char* format, const char* what, Body&& body) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (!std::filesystem::is_regular_file(path))
+    throw CheckpointError(path + ": no such checkpoint file");
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw CheckpointError(path + ": not an HDF5 file (or truncated)");
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.valid())
+    throw CheckpointError(path + ": cannot open (truncated or damaged HDF5 file?)");
+  Reader rd(file, path);
+  if (rd.text("format") != format)
+    rd.fail(std::string("not ") + what + " (format " + rd.text("format") + ")");
+  if (rd.number<int>("dim") != dim)
+    rd.fail("a " + std::to_string(rd.number<int>("dim")) + "D checkpoint, the scene is " +
+            std::to_string(dim) + "D");
+  Header h{rd.text("scene"), rd.text("method"), rd.number<double>("time_s"),
+           rd.number<long>("step")};
+  body(rd);
+  return h;
+}
+
+} // namespace
+
+template <int dim>
+void write_checkpoint(const std::string& path, const Checkpoint<dim>& c) {
+  write_file<dim>(path, format_name, {c.scene, c.method, c.time, c.step}, [&](Writer& w) {
     const auto& s = c.state;
     const auto& p = s.particles;
     w.data("particles/x", p.x);
@@ -216,79 +263,70 @@ void write_checkpoint(const std::string& path, const Checkpoint<dim>& c) {
     w.data("lists/H_at_build", s.H_at_build);
     w.attribute("search_radius", s.search_radius);
     w.attribute("internal_steps", s.steps);
-    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw CheckpointError("cannot flush " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
+  });
 }
 
 template <int dim>
 Checkpoint<dim> read_checkpoint(const std::string& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  if (!std::filesystem::is_regular_file(path)) throw CheckpointError(path + ": no such checkpoint file");
-  if (H5Fis_hdf5(path.c_str()) <= 0)
-    throw CheckpointError(path + ": not an HDF5 file (or truncated)");
-  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!file.valid()) throw CheckpointError(path + ": cannot open (truncated or damaged HDF5 file?)");
-  Reader rd(file, path);
-  if (rd.text("format") != format_name) rd.fail("not an impact checkpoint (format " + rd.text("format") + ")");
-  if (rd.number<int>("dim") != dim)
-    rd.fail("a " + std::to_string(rd.number<int>("dim")) + "D checkpoint, the scene is " + std::to_string(dim) + "D");
   Checkpoint<dim> c;
-  c.scene = rd.text("scene");
-  c.method = rd.text("method");
-  c.time = rd.number<double>("time_s");
-  c.step = rd.number<long>("step");
-  auto& s = c.state;
-  auto& p = s.particles;
-  p.x = rd.data<sph::Vec<dim>>("particles/x");
-  const long n = long(p.x.size());
-  p.v = rd.data<sph::Vec<dim>>("particles/v", n);
-  p.rho = rd.data<double>("particles/rho", n);
-  p.e = rd.data<double>("particles/e", n);
-  p.h = rd.data<double>("particles/h", n);
-  p.s = rd.data<sph::Mat3>("particles/s", n);
-  p.m = rd.data<double>("particles/m", n);
-  p.eps_p = rd.data<double>("particles/eps_p", n);
-  p.T = rd.data<double>("particles/T", n);
-  p.material = rd.data<int>("particles/material", n);
-  p.origin = rd.data<int>("particles/origin", n);
-  p.p = rd.data<double>("particles/p", n);
-  p.c = rd.data<double>("particles/c", n);
-  p.H = rd.data<sph::MatD<dim>>("particles/H");
-  if (!p.H.empty() && long(p.H.size()) != n) rd.fail("particles/H has the wrong length");
-  p.n_real = std::size_t(n);
-  auto& r = s.rates;
-  r.dv = rd.data<sph::Vec<dim>>("rates/dv", n);
-  r.drho = rd.data<double>("rates/drho", n);
-  r.de = rd.data<double>("rates/de", n);
-  r.dh = rd.data<double>("rates/dh", n);
-  r.ds = rd.data<sph::Mat3>("rates/ds", n);
-  r.dH = rd.data<sph::MatD<dim>>("rates/dH", p.H.empty() ? 0 : n);
-  r.grad_v = rd.data<sph::Mat3>("rates/grad_v", n);
-  r.max_mu = rd.data<double>("rates/max_mu", n);
-  r.eq_rate = rd.data<double>("rates/eq_rate", n);
-  const auto offsets = rd.data<long>("lists/offsets");
-  const auto indices = rd.data<int>("lists/indices");
-  if (offsets.empty() || offsets.back() != long(indices.size())) rd.fail("inconsistent neighbour lists");
-  s.lists.resize(offsets.size() - 1);
-  for (std::size_t i = 0; i + 1 < offsets.size(); ++i) {
-    if (offsets[i] > offsets[i + 1] || offsets[i] < 0) rd.fail("inconsistent neighbour lists");
-    s.lists[i].assign(indices.begin() + offsets[i], indices.begin() + offsets[i + 1]);
-  }
-  s.x_at_build = rd.data<sph::Vec<dim>>("lists/x_at_build");
-  s.list_radius = rd.data<double>("lists/list_radius");
-  s.ghost_source = rd.data<std::array<int, 2>>("lists/ghost_source");
-  s.h_lo = rd.data<double>("lists/h_lo");
-  s.h_hi = rd.data<double>("lists/h_hi");
-  s.H_at_build = rd.data<sph::MatD<dim>>("lists/H_at_build");
-  s.search_radius = rd.number<double>("search_radius");
-  s.steps = rd.number<long>("internal_steps");
-  // indices must point at real particles or ghosts
-  const long n_all = n + long(s.ghost_source.size());
-  for (int j : indices)
-    if (j < 0 || j >= n_all) rd.fail("a neighbour index out of range");
-  for (const auto& g : s.ghost_source)
-    if (g[0] < 0 || g[0] >= n) rd.fail("a ghost source out of range");
+  const Header h = read_file<dim>(path, format_name, "an impact checkpoint", [&](Reader& rd) {
+    auto& s = c.state;
+    auto& p = s.particles;
+    p.x = rd.data<sph::Vec<dim>>("particles/x");
+    const long n = long(p.x.size());
+    p.v = rd.data<sph::Vec<dim>>("particles/v", n);
+    p.rho = rd.data<double>("particles/rho", n);
+    p.e = rd.data<double>("particles/e", n);
+    p.h = rd.data<double>("particles/h", n);
+    p.s = rd.data<sph::Mat3>("particles/s", n);
+    p.m = rd.data<double>("particles/m", n);
+    p.eps_p = rd.data<double>("particles/eps_p", n);
+    p.T = rd.data<double>("particles/T", n);
+    p.material = rd.data<int>("particles/material", n);
+    p.origin = rd.data<int>("particles/origin", n);
+    p.p = rd.data<double>("particles/p", n);
+    p.c = rd.data<double>("particles/c", n);
+    p.H = rd.data<sph::MatD<dim>>("particles/H");
+    if (!p.H.empty() && long(p.H.size()) != n) rd.fail("particles/H has the wrong length");
+    p.n_real = std::size_t(n);
+    auto& r = s.rates;
+    r.dv = rd.data<sph::Vec<dim>>("rates/dv", n);
+    r.drho = rd.data<double>("rates/drho", n);
+    r.de = rd.data<double>("rates/de", n);
+    r.dh = rd.data<double>("rates/dh", n);
+    r.ds = rd.data<sph::Mat3>("rates/ds", n);
+    r.dH = rd.data<sph::MatD<dim>>("rates/dH", p.H.empty() ? 0 : n);
+    r.grad_v = rd.data<sph::Mat3>("rates/grad_v", n);
+    r.max_mu = rd.data<double>("rates/max_mu", n);
+    r.eq_rate = rd.data<double>("rates/eq_rate", n);
+    const auto offsets = rd.data<long>("lists/offsets");
+    const auto indices = rd.data<int>("lists/indices");
+    if (offsets.empty() || offsets.back() != long(indices.size()))
+      rd.fail("inconsistent neighbour lists");
+    s.lists.resize(offsets.size() - 1);
+    for (std::size_t i = 0; i + 1 < offsets.size(); ++i) {
+      if (offsets[i] > offsets[i + 1] || offsets[i] < 0) rd.fail("inconsistent neighbour lists");
+      s.lists[i].assign(indices.begin() + offsets[i], indices.begin() + offsets[i + 1]);
+    }
+    s.x_at_build = rd.data<sph::Vec<dim>>("lists/x_at_build");
+    s.list_radius = rd.data<double>("lists/list_radius");
+    s.ghost_source = rd.data<std::array<int, 2>>("lists/ghost_source");
+    s.h_lo = rd.data<double>("lists/h_lo");
+    s.h_hi = rd.data<double>("lists/h_hi");
+    s.H_at_build = rd.data<sph::MatD<dim>>("lists/H_at_build");
+    s.search_radius = rd.number<double>("search_radius");
+    s.steps = rd.number<long>("internal_steps");
+    // indices must point at real particles or ghosts
+    const long n_all = n + long(s.ghost_source.size());
+    for (int j : indices)
+      if (j < 0 || j >= n_all) rd.fail("a neighbour index out of range");
+    for (const auto& g : s.ghost_source)
+      if (g[0] < 0 || g[0] >= n) rd.fail("a ghost source out of range");
+  });
+  c.scene = h.scene;
+  c.method = h.method;
+  c.time = h.time;
+  c.step = h.step;
   return c;
 }
 
@@ -307,9 +345,6 @@ void fem_fields(fem::FemSnapshot<dim>& s, Visit&& visit) {
   visit("elements/e", s.e);
   visit("elements/p", s.p);
   visit("elements/c", s.c);
-  visit("elements/q", s.q);
-  visit("elements/length", s.length);
-  visit("elements/trace_d", s.trace_d);
   visit("elements/jacobian_ratio", s.jac_ratio);
   visit("elements/dt", s.dt_cell);
   visit("elements/dt0", s.dt_cell0);
@@ -323,47 +358,26 @@ void fem_fields(fem::FemSnapshot<dim>& s, Visit&& visit) {
 
 template <int dim>
 void write_fem_checkpoint(const std::string& path, const FemCheckpoint<dim>& c) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  const std::string tmp = path + ".tmp";
-  {
-    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    if (!file.valid()) throw CheckpointError("cannot create " + tmp);
-    Writer w(file);
-    w.attribute("format", std::string(fem_format_name));
-    w.attribute("scene", c.scene);
-    w.attribute("method", c.method);
-    w.attribute("dim", dim);
-    w.attribute("time_s", c.time);
-    w.attribute("step", c.step);
+  write_file<dim>(path, fem_format_name, {c.scene, c.method, c.time, c.step}, [&](Writer& w) {
     w.attribute("internal_steps", c.state.steps);
     auto state = c.state;
     fem_fields<dim>(state, [&](const std::string& name, const auto& v) { w.data(name, v); });
-    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw CheckpointError("cannot flush " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
+  });
 }
 
 template <int dim>
 FemCheckpoint<dim> read_fem_checkpoint(const std::string& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  if (!std::filesystem::is_regular_file(path)) throw CheckpointError(path + ": no such checkpoint file");
-  if (H5Fis_hdf5(path.c_str()) <= 0) throw CheckpointError(path + ": not an HDF5 file (or truncated)");
-  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!file.valid()) throw CheckpointError(path + ": cannot open (truncated or damaged HDF5 file?)");
-  Reader rd(file, path);
-  if (rd.text("format") != fem_format_name)
-    rd.fail("not an FE checkpoint (format " + rd.text("format") + ")");
-  if (rd.number<int>("dim") != dim)
-    rd.fail("a " + std::to_string(rd.number<int>("dim")) + "D checkpoint, the scene is " + std::to_string(dim) + "D");
   FemCheckpoint<dim> c;
-  c.scene = rd.text("scene");
-  c.method = rd.text("method");
-  c.time = rd.number<double>("time_s");
-  c.step = rd.number<long>("step");
-  c.state.steps = rd.number<long>("internal_steps");
-  fem_fields<dim>(c.state, [&](const std::string& name, auto& v) {
-    v = rd.template data<typename std::decay_t<decltype(v)>::value_type>(name);
+  const Header h = read_file<dim>(path, fem_format_name, "an FE checkpoint", [&](Reader& rd) {
+    c.state.steps = rd.number<long>("internal_steps");
+    fem_fields<dim>(c.state, [&](const std::string& name, auto& v) {
+      v = rd.template data<typename std::decay_t<decltype(v)>::value_type>(name);
+    });
   });
+  c.scene = h.scene;
+  c.method = h.method;
+  c.time = h.time;
+  c.step = h.step;
   return c;
 }
 

@@ -23,59 +23,43 @@ nlohmann::json summary(const std::string& run) {
 
 } // namespace
 
-TEST(TaylorPlate, SphShapeWithinTheSpreadOfTable1) {
-  const auto s = summary("taylor_plate_sph");
-  // the run reached the end: every step passed the non-finite guard
+/// A Taylor plate run reached 100 us (every step passed the non-finite guard) with its final shape
+/// inside [2.00, 2.25] cm x [1.45, width_max] cm, exact mass and an energy error under energy_max.
+static void expect_taylor_plate(const nlohmann::json& s, double width_max, double energy_max) {
   EXPECT_EQ(s["status"], "completed");
   EXPECT_NEAR(s["run"]["end_time_s"].get<double>(), 1e-4, 1e-12);
   const double height = s["observables"]["final_height_m"];
   const double width = s["observables"]["final_width_m"];
   std::printf("final height %.4f cm, width %.4f cm\n", 100 * height, 100 * width);
-  // Table 1 spread: heights 2.09-2.18 cm, widths 1.52-1.93 cm
   EXPECT_GE(height, 0.0200);
   EXPECT_LE(height, 0.0225);
   EXPECT_GE(width, 0.0145);
-  EXPECT_LE(width, 0.0200);
-  // mass is exact; energy: the rigid ghost wall and the leapfrog, measured 3.8e-5, bound 1e-3
+  EXPECT_LE(width, width_max);
   EXPECT_EQ(s["conservation"]["mass_rel"].get<double>(), 0.0);
-  EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), 1e-3);
+  EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), energy_max);
+}
+
+TEST(TaylorPlate, SphShapeWithinTheSpreadOfTable1) {
+  // Table 1 spread: heights 2.09-2.18 cm, widths 1.52-1.93 cm; energy: the rigid ghost wall and
+  // the leapfrog, measured 3.8e-5
+  expect_taylor_plate(summary("taylor_plate_sph"), 0.0200, 1e-3);
 }
 
 TEST(TaylorPlate, AsphShapeWithinTheSpreadOfTable1) {
-  const auto s = summary("taylor_plate_asph");
-  EXPECT_EQ(s["status"], "completed");
-  EXPECT_NEAR(s["run"]["end_time_s"].get<double>(), 1e-4, 1e-12);
-  const double height = s["observables"]["final_height_m"];
-  const double width = s["observables"]["final_width_m"];
-  std::printf("final height %.4f cm, width %.4f cm, void %.2f dx\n", 100 * height, 100 * width,
-              s["observables"]["impact_end_void_over_spacing"].get<double>());
   // Table 1: ASPH 2.14 x 1.62, EPIC-2 2.11 x 1.70, Libersky & Petschek 2.18 x 1.52
-  EXPECT_GE(height, 0.0200);
-  EXPECT_LE(height, 0.0225);
-  EXPECT_GE(width, 0.0145);
-  EXPECT_LE(width, 0.0185);
-  EXPECT_EQ(s["conservation"]["mass_rel"].get<double>(), 0.0);
-  EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), 1e-3);
+  const auto s = summary("taylor_plate_asph");
+  std::printf("impact-end void %.2f dx\n", s["observables"]["impact_end_void_over_spacing"].get<double>());
+  expect_taylor_plate(s, 0.0185, 1e-3);
 }
 
 TEST(TaylorPlate, FemShapeBesideTheParticleRows) {
-  const auto s = summary("taylor_plate_fem");
-  EXPECT_EQ(s["status"], "completed");
-  EXPECT_NEAR(s["run"]["end_time_s"].get<double>(), 1e-4, 1e-12);
-  EXPECT_EQ(s["run"]["elements"].get<int>(), 1340);
-  const double height = s["observables"]["final_height_m"];
-  const double width = s["observables"]["final_width_m"];
-  std::printf("final height %.4f cm, width %.4f cm\n", 100 * height, 100 * width);
   // Table 1's spread as for SPH. The issue asks width <= 1.85 cm (EPIC-2's 1.70): not met; ours is
-  // 1.905 cm, CFL-converged and within 1.2 % of our SPH (README).
-  EXPECT_GE(height, 0.0200);
-  EXPECT_LE(height, 0.0225);
-  EXPECT_GE(width, 0.0145);
-  EXPECT_LE(width, 0.0200);
-  // energy: the bottom node row stops at the wall inelastically (its 0.75 % of the mass carried
-  // 0.75 % of the kinetic energy); measured 8.4e-3
-  EXPECT_EQ(s["conservation"]["mass_rel"].get<double>(), 0.0);
-  EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), 1.5e-2);
+  // 1.905 cm, CFL-converged and within 1.2 % of our SPH (README). Energy: the bottom node row
+  // stops at the wall inelastically (its 0.75 % of the mass carried 0.75 % of the kinetic energy);
+  // measured 8.4e-3.
+  const auto s = summary("taylor_plate_fem");
+  EXPECT_EQ(s["run"]["elements"].get<int>(), 1340);
+  expect_taylor_plate(s, 0.0200, 1.5e-2);
 }
 
 TEST(PlatePenetration, SphCraterAndDebrisWithinTable3) {
