@@ -11,54 +11,87 @@
 namespace coupling {
 
 template <int dim>
-sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c, double h_over_dx,
-                                    bool asph, Transfer<dim>* transfer) {
+sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,
+                                    const ConvertOptions& options, Transfer<dim>* transfer) {
   using Solid = fem::Solid<dim>;
+  using MatD = Eigen::Matrix<double, dim, dim>;
+  constexpr int nq = Solid::qpoints_per_cell;
   if (!solid.alive(c))
     throw std::invalid_argument("element " + std::to_string(c) + " was converted already");
+  const int n_out = options.per_element == 0 ? nq : options.per_element;
+  if (n_out != 1 && n_out != nq)
+    throw std::invalid_argument("particles per element: 1 or " + std::to_string(nq) + ", not " +
+                                std::to_string(n_out));
   const auto points = solid.gauss_points(c);
   const double rho = solid.density(c);
   const auto& mat = solid.materials()[std::size_t(solid.cell_material(c))];
 
-  double kinetic = 0, mass = 0;
+  double mass = 0;
+  Eigen::Matrix<double, dim, 1> momentum = Eigen::Matrix<double, dim, 1>::Zero();
   for (const auto& g : points) {
-    kinetic += 0.5 * g.mass * g.v.squaredNorm();
     mass += g.mass;
+    momentum += g.mass * g.v;
   }
-  const double kinetic_share = solid.kinetic_share(c);
-  const double e = solid.internal_energy(c) + (kinetic_share - kinetic) / mass;
 
   sph::Particles<dim> p;
-  p.resize(Solid::qpoints_per_cell);
-  if (asph) p.H.resize(Solid::qpoints_per_cell);
-  for (int q = 0; q < Solid::qpoints_per_cell; ++q) {
-    const auto& g = points[q];
-    const auto& h = solid.qp_history(c, q);
-    p.x[q] = g.x;
-    p.v[q] = g.v;
-    p.m[q] = g.mass;
+  p.resize(std::size_t(n_out));
+  if (options.asph) p.H.resize(std::size_t(n_out));
+  auto root = [](const MatD& J) { // sqrt(J J^T)
+    Eigen::SelfAdjointEigenSolver<MatD> es(J * J.transpose());
+    return MatD(es.operatorSqrt());
+  };
+  if (n_out == nq) {
+    for (int q = 0; q < nq; ++q) {
+      const auto& g = points[q];
+      const auto& h = solid.qp_history(c, q);
+      p.x[q] = g.x;
+      p.v[q] = g.v;
+      p.m[q] = g.mass;
+      p.s[q] = h.s;
+      p.eps_p[q] = h.eps_p;
+      p.T[q] = h.T;
+      if (options.asph) p.H[q] = (0.5 * options.h_over_dx) * root(g.J);
+    }
+  } else {
+    // one particle: the Gauss points merged, with the element's momentum
+    p.x[0].setZero();
+    p.s[0].setZero();
+    p.eps_p[0] = p.T[0] = 0;
+    MatD J = MatD::Zero();
+    for (int q = 0; q < nq; ++q) {
+      const auto& g = points[q];
+      const auto& h = solid.qp_history(c, q);
+      const double w = g.mass / mass;
+      p.x[0] += w * g.x;
+      p.s[0] += w * h.s;
+      p.eps_p[0] += w * h.eps_p;
+      p.T[0] += w * h.T;
+      J += w * g.J;
+    }
+    p.v[0] = momentum / mass;
+    p.m[0] = mass;
+    if (options.asph) p.H[0] = options.h_over_dx * root(J);
+  }
+  double kinetic = 0;
+  for (int q = 0; q < n_out; ++q)
+    kinetic += 0.5 * p.m[q] * p.v[q].squaredNorm();
+  const double kinetic_share = solid.kinetic_share(c);
+  const double e = solid.internal_energy(c) + (kinetic_share - kinetic) / mass;
+  const auto st = mat.eos->evaluate(rho, e);
+  for (int q = 0; q < n_out; ++q) {
     p.rho[q] = rho;
     p.e[q] = e;
-    p.s[q] = h.s;
-    p.eps_p[q] = h.eps_p;
-    p.T[q] = h.T;
     p.material[q] = solid.cell_material(c);
     p.origin[q] = int(c);
-    p.h[q] = h_over_dx * std::pow(g.mass / rho, 1.0 / dim);
-    if (asph) {
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, dim, dim>> es(g.J * g.J.transpose());
-      p.H[q] = (0.5 * h_over_dx) * es.operatorSqrt();
-    }
-    const auto st = mat.eos->evaluate(rho, e);
+    p.born[q] = options.time;
+    p.h[q] = options.h_over_dx * std::pow(p.m[q] / rho, 1.0 / dim);
     p.p[q] = st.p;
     p.c[q] = st.c;
   }
   p.n_real = p.size();
   if (transfer) {
     transfer->mass = mass;
-    transfer->momentum = Eigen::Matrix<double, dim, 1>::Zero();
-    for (const auto& g : points)
-      transfer->momentum += g.mass * g.v;
+    transfer->momentum = momentum;
     transfer->kinetic_removed = kinetic_share;
     transfer->kinetic_added = kinetic;
     transfer->internal = mass * e;
@@ -67,9 +100,9 @@ sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c, doubl
   return p;
 }
 
-template sph::Particles<2> convert_element<2>(fem::Solid<2>&, std::size_t, double, bool,
+template sph::Particles<2> convert_element<2>(fem::Solid<2>&, std::size_t, const ConvertOptions&,
                                               Transfer<2>*);
-template sph::Particles<3> convert_element<3>(fem::Solid<3>&, std::size_t, double, bool,
+template sph::Particles<3> convert_element<3>(fem::Solid<3>&, std::size_t, const ConvertOptions&,
                                               Transfer<3>*);
 
 } // namespace coupling

@@ -109,6 +109,7 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
   for (auto* v : {&mass_, &volume_, &rho_, &e_, &p_, &c_, &jac_ratio_, &dt_cell_, &dt_cell0_})
     v->assign(n, 0.0);
   cell_force_.resize(n);
+  f_int_.assign(x_.size(), Vec<dim>::Zero());
   alive_.assign(n, 1);
   node_mass_share_.assign(n, {});
   qp_mass_.assign(n, {});
@@ -176,8 +177,8 @@ template <int dim>
 void Solid<dim>::compute_forces(double dt) {
   using MatD = Eigen::Matrix<double, dim, dim>;
   const long n = long(cell_nodes_.size());
-  long first_bad = std::numeric_limits<long>::max();
-#pragma omp parallel for schedule(static) reduction(min : first_bad)
+  std::vector<char> bad(std::size_t(n), 0);
+#pragma omp parallel for schedule(static)
   for (long c = 0; c < n; ++c) {
     if (!alive_[c]) continue; // its forces were zeroed when it was removed
     const auto& nodes = cell_nodes_[c];
@@ -215,7 +216,7 @@ void Solid<dim>::compute_forces(double dt) {
       div += L[q].trace() * det_mid * ref_weight_[q];
     }
     if (!(det_lo > 0)) {
-      first_bad = std::min(first_bad, c);
+      bad[c] = 1;
       continue;
     }
     div /= volume_mid;
@@ -250,18 +251,20 @@ void Solid<dim>::compute_forces(double dt) {
       q_visc = rho * l *
                (opt_.q_quadratic * opt_.q_quadratic * l * div * div - opt_.q_linear * c_[c] * div);
     try {
+      double e = e_[c];
       if (dt > 0) {
         const double dvol = volume - volume_[c];
         const double e0 = e_[c], p0 = p_[c];
         const double e_pred = e0 + (dev_power * dt - (p0 + q_visc) * dvol) / mass_[c];
         const double p_pred = mat.eos->evaluate(rho, e_pred).p;
-        e_[c] = e0 + (dev_power * dt - (0.5 * (p0 + p_pred) + q_visc) * dvol) / mass_[c];
+        e = e0 + (dev_power * dt - (0.5 * (p0 + p_pred) + q_visc) * dvol) / mass_[c];
       }
-      const auto st = mat.eos->evaluate(rho, e_[c]);
+      const auto st = mat.eos->evaluate(rho, e);
+      e_[c] = e;
       p_[c] = st.p;
       c_[c] = st.c;
     } catch (const materials::NonPhysicalState&) {
-      first_bad = std::min(first_bad, c);
+      bad[c] = 1;
       continue;
     }
     volume_[c] = volume;
@@ -284,7 +287,15 @@ void Solid<dim>::compute_forces(double dt) {
         f[a] -= dV[q] * (sigma * grad[q][a]);
     }
   }
-  if (first_bad != std::numeric_limits<long>::max()) {
+  failed_.clear();
+  for (long c = 0; c < n; ++c)
+    if (bad[c]) failed_.push_back(c);
+  if (!failed_.empty() && opt_.keep_failed) {
+    for (const long c : failed_) // left out of this step's forces; the caller converts them
+      for (auto& f : cell_force_[c])
+        f = Vec<dim>::Zero();
+  } else if (!failed_.empty()) {
+    const long first_bad = failed_.front();
     std::ostringstream msg;
     Vec<dim> centre = Vec<dim>::Zero();
     for (int a = 0; a < nodes_per_cell; ++a)
@@ -299,8 +310,47 @@ void Solid<dim>::compute_forces(double dt) {
     Vec<dim> f = Vec<dim>::Zero();
     for (const auto& [c, a] : node_cells_[k])
       f += cell_force_[c][a];
-    a_[k] = m_[k] > 0 ? Vec<dim>(f / m_[k]) : Vec<dim>::Zero();
+    f_int_[k] = f;
+    update_acceleration(std::size_t(k));
   }
+}
+
+template <int dim>
+void Solid<dim>::update_acceleration(std::size_t k) {
+  if (!(m_[k] > 0)) {
+    a_[k] = Vec<dim>::Zero();
+    return;
+  }
+  a_[k] = f_ext_.empty() ? Vec<dim>(f_int_[k] / m_[k]) : Vec<dim>((f_int_[k] + f_ext_[k]) / m_[k]);
+}
+
+template <int dim>
+void Solid<dim>::set_external_forces(std::vector<Vec<dim>> forces) {
+  if (!forces.empty() && forces.size() != x_.size())
+    throw std::invalid_argument("set_external_forces: one force per node");
+  f_ext_ = std::move(forces);
+  for (std::size_t k = 0; k < x_.size(); ++k)
+    update_acceleration(k);
+}
+
+template <int dim>
+void Solid<dim>::add_nodal_energy(const std::vector<double>& energy) {
+  if (energy.size() != x_.size()) throw std::invalid_argument("add_nodal_energy: one value per node");
+  std::vector<char> touched(cell_nodes_.size(), 0);
+  for (std::size_t k = 0; k < x_.size(); ++k) {
+    if (energy[k] == 0 || !(m_[k] > 0)) continue;
+    for (const auto& [c, a] : node_cells_[k])
+      if (alive_[c]) {
+        e_[c] += energy[k] * node_mass_share_[c][a] / (m_[k] * mass_[c]);
+        touched[c] = 1;
+      }
+  }
+  for (std::size_t c = 0; c < cell_nodes_.size(); ++c)
+    if (touched[c]) {
+      const auto st = materials_[parts_[part_[c]].material].eos->evaluate(rho_[c], e_[c]);
+      p_[c] = st.p;
+      c_[c] = st.c;
+    }
 }
 
 template <int dim>
@@ -316,6 +366,13 @@ void Solid<dim>::apply_walls(double dt) {
 
 template <int dim>
 void Solid<dim>::advance(double dt) {
+  begin_step(dt);
+  update_elements(dt);
+  end_step(dt);
+}
+
+template <int dim>
+void Solid<dim>::begin_step(double dt) {
   const double hdt = 0.5 * dt;
   const long n = long(x_.size());
 #pragma omp parallel for schedule(static)
@@ -326,7 +383,17 @@ void Solid<dim>::advance(double dt) {
 #pragma omp parallel for schedule(static)
   for (long k = 0; k < n; ++k)
     x_[k] += dt * v_[k];
+}
+
+template <int dim>
+void Solid<dim>::update_elements(double dt) {
   compute_forces(dt);
+}
+
+template <int dim>
+void Solid<dim>::end_step(double dt) {
+  const double hdt = 0.5 * dt;
+  const long n = long(x_.size());
 #pragma omp parallel for schedule(static)
   for (long k = 0; k < n; ++k)
     v_[k] += hdt * a_[k];
@@ -409,19 +476,48 @@ double Solid<dim>::kinetic_share(std::size_t c) const {
 }
 
 template <int dim>
+auto Solid<dim>::node_state(std::size_t k) const -> NodeState {
+  NodeState out;
+  double weight = 0, largest = 0;
+  for (const auto& [c, a] : node_cells_[k]) {
+    if (!alive_[c]) continue;
+    const double w = node_mass_share_[c][a];
+    out.rho += w * rho_[c];
+    out.p += w * p_[c];
+    out.c += w * c_[c];
+    out.s += w * mean_deviatoric_stress(std::size_t(c));
+    weight += w;
+    if (w > largest) {
+      largest = w;
+      out.material = cell_material(std::size_t(c));
+    }
+  }
+  if (weight > 0) {
+    out.rho /= weight;
+    out.p /= weight;
+    out.c /= weight;
+    out.s /= weight;
+  }
+  return out;
+}
+
+template <int dim>
 void Solid<dim>::remove_element(std::size_t c) {
   if (!alive_[c]) return;
   alive_[c] = 0;
-  for (auto& f : cell_force_[c])
-    f = Vec<dim>::Zero();
   for (int a = 0; a < nodes_per_cell; ++a) {
     const int k = cell_nodes_[c][a];
     m_[k] -= node_mass_share_[c][a];
+    f_int_[k] -= cell_force_[c][a];
+    cell_force_[c][a] = Vec<dim>::Zero();
     bool orphan = true;
     for (const auto& [other, local] : node_cells_[k])
       orphan = orphan && !alive_[other];
-    if (orphan) m_[k] = 0; // (only round-off was left)
-    if (!(m_[k] > 0)) a_[k] = Vec<dim>::Zero();
+    if (orphan) { // (only round-off was left)
+      m_[k] = 0;
+      f_int_[k] = Vec<dim>::Zero();
+    }
+    update_acceleration(std::size_t(k));
   }
 }
 
@@ -470,6 +566,8 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   dt_cell0_ = s.dt_cell0;
   m_ = s.node_mass;
   alive_ = s.alive;
+  for (std::size_t k = 0; k < nn; ++k) // until the next update (removals use it)
+    f_int_[k] = m_[k] * a_[k];
   for (std::size_t c = 0; c < nc; ++c)
     if (!alive_[c])
       for (auto& f : cell_force_[c])

@@ -118,7 +118,23 @@ class Solid {
   void initialise();
 
   StepVote stable_time_step() const;
+  /// One kick–drift–kick step: begin_step(dt), update_elements(dt), end_step(dt).
   void advance(double dt);
+  /// First kick (with the accelerations of the last evaluation), walls, drift.
+  void begin_step(double dt);
+  /// Element update on the moved mesh and the nodal accelerations (internal + external forces).
+  void update_elements(double dt);
+  /// Second kick.
+  void end_step(double dt);
+  /// Forces from outside the mesh on each node (the particles across the coupling interface),
+  /// added to the internal forces until set again; the accelerations are updated now.
+  void set_external_forces(std::vector<Vec<dim>> forces);
+  /// Energy from outside into the elements at each node [J], shared among the node's live
+  /// elements by their lumped mass there (the interface's side of the pair work).
+  void add_nodal_energy(const std::vector<double>& energy);
+  /// With FemOptions::keep_failed: the elements of the last update that inverted or reached a
+  /// non-physical state (their forces are left out of this step).
+  const std::vector<long>& failed_elements() const { return failed_; }
   /// Prescribed motion over dt with these nodal velocities (no kicks, no walls), then the element
   /// update and forces as in advance(): for tests and driven boundaries.
   void move_nodes(const std::vector<Vec<dim>>& velocity, double dt);
@@ -171,6 +187,14 @@ class Solid {
   std::array<GaussPoint, qpoints_per_cell> gauss_points(std::size_t c) const;
   /// Element c's share of the nodes' kinetic energy (in the form totals() counts).
   double kinetic_share(std::size_t c) const;
+  /// What node k's live elements carry, averaged with their lumped masses at the node: the state
+  /// a node shows as a particle at the coupling interface.
+  struct NodeState {
+    double rho = 0, p = 0, c = 0;
+    Mat3 s = Mat3::Zero();
+    int material = 0; ///< of the element with the largest share
+  };
+  NodeState node_state(std::size_t k) const;
   /// Take element c out: it no longer adds mass, force or a time step; its nodes lose its lumped
   /// mass, and a node left without live elements has none.
   void remove_element(std::size_t c);
@@ -225,6 +249,11 @@ class Solid {
       node_mass_share_;                                       ///< its lumped mass at each node
   std::vector<std::array<double, qpoints_per_cell>> qp_mass_; ///< rho0 dV0 of each Gauss point
   std::vector<std::array<Vec<dim>, nodes_per_cell>> cell_force_;
+  std::vector<Vec<dim>> f_int_; ///< internal force on each node (sum of its elements')
+  std::vector<Vec<dim>> f_ext_; ///< external force on each node (empty: none)
+  std::vector<long> failed_;    ///< see failed_elements()
+  /// a_k = (f_int + f_ext) / m_k (0 for a massless node).
+  void update_acceleration(std::size_t k);
   long steps_ = 0;
 };
 

@@ -14,7 +14,7 @@ namespace io {
 
 namespace {
 
-constexpr const char* format_name = "impact-checkpoint-1";
+constexpr const char* format_name = "impact-checkpoint-2";
 
 /// Closes an HDF5 handle at the end of its scope.
 class Handle {
@@ -234,6 +234,7 @@ void write_checkpoint(const std::string& path, const Checkpoint<dim>& c) {
     w.data("particles/T", p.T);
     w.data("particles/material", p.material);
     w.data("particles/origin", p.origin);
+    w.data("particles/born", p.born);
     w.data("particles/p", p.p);
     w.data("particles/c", p.c);
     w.data("particles/H", p.H);
@@ -261,6 +262,7 @@ void write_checkpoint(const std::string& path, const Checkpoint<dim>& c) {
     w.data("lists/h_lo", s.h_lo);
     w.data("lists/h_hi", s.h_hi);
     w.data("lists/H_at_build", s.H_at_build);
+    w.data("lists/interface_x_at_build", s.interface_x_at_build);
     w.attribute("search_radius", s.search_radius);
     w.attribute("internal_steps", s.steps);
   });
@@ -284,6 +286,7 @@ Checkpoint<dim> read_checkpoint(const std::string& path) {
     p.T = rd.data<double>("particles/T", n);
     p.material = rd.data<int>("particles/material", n);
     p.origin = rd.data<int>("particles/origin", n);
+    p.born = rd.data<double>("particles/born", n);
     p.p = rd.data<double>("particles/p", n);
     p.c = rd.data<double>("particles/c", n);
     p.H = rd.data<sph::MatD<dim>>("particles/H");
@@ -314,10 +317,11 @@ Checkpoint<dim> read_checkpoint(const std::string& path) {
     s.h_lo = rd.data<double>("lists/h_lo");
     s.h_hi = rd.data<double>("lists/h_hi");
     s.H_at_build = rd.data<sph::MatD<dim>>("lists/H_at_build");
+    s.interface_x_at_build = rd.data<sph::Vec<dim>>("lists/interface_x_at_build");
     s.search_radius = rd.number<double>("search_radius");
     s.steps = rd.number<long>("internal_steps");
-    // indices must point at real particles or ghosts
-    const long n_all = n + long(s.ghost_source.size());
+    // indices must point at real particles, ghosts or interface points
+    const long n_all = n + long(s.ghost_source.size()) + long(s.interface_x_at_build.size());
     for (int j : indices)
       if (j < 0 || j >= n_all) rd.fail("a neighbour index out of range");
     for (const auto& g : s.ghost_source)

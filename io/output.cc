@@ -99,6 +99,9 @@ void FrameWriter::write(const sph::ParticleSystem<dim>& system, double time, lon
   vtkNew<vtkIntArray> origin;
   origin->SetName("origin_element");
   origin->SetNumberOfTuples(vtkIdType(n));
+  vtkNew<vtkDoubleArray> born;
+  born->SetName("converted_at_s");
+  born->SetNumberOfTuples(vtkIdType(n));
 
   for (std::size_t i = 0; i < n; ++i) {
     const vtkIdType k = vtkIdType(i);
@@ -118,6 +121,7 @@ void FrameWriter::write(const sph::ParticleSystem<dim>& system, double time, lon
     dev->SetTuple(k, ss);
     mat->SetValue(k, p.material[i]);
     origin->SetValue(k, p.origin[i]);
+    born->SetValue(k, p.born[i]);
   }
   auto* pd = poly->GetPointData();
   if (!p.H.empty()) {
@@ -150,7 +154,7 @@ void FrameWriter::write(const sph::ParticleSystem<dim>& system, double time, lon
                           static_cast<vtkDataArray*>(vm), static_cast<vtkDataArray*>(eps),
                           static_cast<vtkDataArray*>(e), static_cast<vtkDataArray*>(h),
                           static_cast<vtkDataArray*>(temp), static_cast<vtkDataArray*>(mat),
-                          static_cast<vtkDataArray*>(origin)})
+                          static_cast<vtkDataArray*>(origin), static_cast<vtkDataArray*>(born)})
     pd->AddArray(a);
 
   std::ostringstream name;

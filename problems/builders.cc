@@ -48,6 +48,7 @@ void push(sph::Particles<dim>& out, const sph::Vec<dim>& x, double volume, doubl
   out.T[i] = mat.initial_temperature;
   out.material[i] = body.material;
   out.origin[i] = -1;
+  out.born[i] = 0;
 }
 
 } // namespace

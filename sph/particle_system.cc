@@ -206,15 +206,21 @@ void ParticleSystem<dim>::evaluate_eos() {
 
 template <int dim>
 bool ParticleSystem<dim>::lists_valid() const {
-  if (x_at_build_.size() != p_.n_real) return false;
+  if (x_at_build_.size() != p_.n_real || iface_x_at_build_.size() != iface_.size()) return false;
   double d2 = 0;
   for (std::size_t i = 0; i < p_.n_real; ++i) d2 = std::max(d2, (p_.x[i] - x_at_build_[i]).squaredNorm());
+  for (std::size_t k = 0; k < iface_.size(); ++k)
+    d2 = std::max(d2, (iface_.x[k] - iface_x_at_build_[k]).squaredNorm());
   // A pair left out had r >= max(R_i, R_j) at the build and can have closed by twice the largest
   // displacement since; it still lies outside both supports while 2 h_k + 2 d_max <= R_k for all k.
   const double closing = 2.0 * std::sqrt(d2);
   constexpr double S = CubicSpline<dim>::support;
   for (std::size_t i = 0; i < p_.n_real; ++i)
     if (S * reach_length(i) + closing > list_radius_[i]) return false;
+  // interface points (isotropic kernels), at the end of the list radii of the build
+  const std::size_t first = list_radius_.size() - iface_.size();
+  for (std::size_t k = 0; k < iface_.size(); ++k)
+    if (S * iface_.h[k] + closing > list_radius_[first + k]) return false;
   if (!prune_to_ellipses()) return true;
   // A pair left out of an ASPH list had |G_k^b x^b| >= S (1 + skin) for both k (b: at the build).
   // Now |G_k^b x| >= S (1 + skin) - |G_k^b|_2 closing, and |G_k x| >= |G_k^b x| / |G_k^b H_k|_2, with
@@ -243,9 +249,25 @@ void ParticleSystem<dim>::invert_build_tensors() {
 }
 
 template <int dim>
+void ParticleSystem<dim>::set_interface(const Particles<dim>& points) {
+  for (std::size_t k = 0; k < points.size(); ++k)
+    if (points.material[k] < 0 || points.material[k] >= int(materials_.size()))
+      throw std::invalid_argument("interface point " + std::to_string(k) + " has material id " +
+                                  std::to_string(points.material[k]) + ", but the scene has " +
+                                  std::to_string(materials_.size()) + " materials");
+  iface_ = points;
+  iface_.n_real = iface_.size();
+  if (opt_.asph && iface_.H.size() != iface_.size()) {
+    iface_.H.resize(iface_.size());
+    for (std::size_t k = 0; k < iface_.size(); ++k) iface_.H[k] = iface_.h[k] * MatD<dim>::Identity();
+  }
+  if (!opt_.asph) iface_.H.clear();
+  // they join p_ behind the ghosts at the next evaluation (update_neighbours)
+}
+
+template <int dim>
 void ParticleSystem<dim>::make_ghosts(bool rebuild, double reach) {
   p_.resize(p_.n_real);
-  if (walls_.empty()) return;
   if (rebuild) {
     ghost_source_.clear();
     for (std::size_t w = 0; w < walls_.size(); ++w)
@@ -272,6 +294,10 @@ void ParticleSystem<dim>::make_ghosts(bool rebuild, double reach) {
       p_.H[g] = Pd * p_.H[i] * Pd;
     }
   }
+  // the interface points stand behind the ghosts
+  const std::size_t first = p_.size();
+  p_.resize(first + iface_.size());
+  for (std::size_t k = 0; k < iface_.size(); ++k) p_.assign(first + k, iface_, k);
 }
 
 template <int dim>
@@ -292,7 +318,10 @@ void ParticleSystem<dim>::update_neighbours() {
   make_ghosts(rebuild, search_radius_);
   if (rebuild) {
     list_radius_.resize(p_.size());
-    for (std::size_t g = p_.n_real; g < p_.size(); ++g) list_radius_[g] = list_radius_[ghost_source_[g - p_.n_real][0]];
+    const std::size_t first = interface_begin();
+    for (std::size_t g = p_.n_real; g < first; ++g) list_radius_[g] = list_radius_[ghost_source_[g - p_.n_real][0]];
+    for (std::size_t g = first; g < p_.size(); ++g)
+      list_radius_[g] = Kernel::support * p_.h[g] * (1.0 + opt_.neighbour_skin);
     search_.build(p_.x, p_.n_real, list_radius_);
     // ASPH with H evolved by the flow: keep the pairs inside either inflated ellipse (ghosts carry
     // mirrored H). The ideal-H blend moves H every step, which would rebuild every step: circles.
@@ -309,6 +338,7 @@ void ParticleSystem<dim>::update_neighbours() {
     }
     build_pair_index();
     x_at_build_.assign(p_.x.begin(), p_.x.begin() + long(p_.n_real));
+    iface_x_at_build_ = iface_.x;
   }
   times_.neighbours +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - neighbours_start).count();
@@ -375,6 +405,39 @@ void ParticleSystem<dim>::compute_rates() {
   } else {
     const ScalarSmoothing<dim> sm{p_.h.data()};
     art ? pair_loop<ScalarSmoothing<dim>, true>(sm) : pair_loop<ScalarSmoothing<dim>, false>(sm);
+  }
+  interface_reactions();
+}
+
+template <int dim>
+void ParticleSystem<dim>::interface_reactions() {
+  const std::size_t first = interface_begin(), k_n = iface_.size();
+  iface_force_.assign(k_n, Vec<dim>::Zero());
+  iface_power_.assign(k_n, 0.0);
+  if (k_n == 0) return;
+  // serial, in list order: the same sums for any number of threads
+  const bool art = opt_.artificial_stress > 0;
+  for (std::size_t i = 0; i < p_.n_real; ++i) {
+    const auto& list = search_.neighbours(i);
+    const PairTerms* terms = pair_.data() + list_offset_[i];
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::size_t j = std::size_t(list[k]);
+      if (j < first || !terms[k].inside) continue;
+      const PairTerms& t = terms[k];
+      const double mm = p_.m[i] * p_.m[j];
+      const Vec<dim> sig_j_grad = sig_[j] * t.grad;
+      // the force on i from j, as in pair_loop, and its reaction on j
+      Vec<dim> f = mm * (sig_[i] * t.grad + sig_j_grad - t.pi * t.grad);
+      const Vec<dim> vij = p_.v[i] - p_.v[j];
+      double power = mm * (-vij.dot(sig_j_grad) + 0.5 * t.pi * vij.dot(t.grad));
+      if (art) {
+        const Vec<dim> a_grad = t.fn * ((art_[i] + art_[j]) * t.grad);
+        f += mm * a_grad;
+        power -= 0.5 * mm * vij.dot(a_grad);
+      }
+      iface_force_[j - first] -= f;
+      iface_power_[j - first] += power;
+    }
   }
 }
 
@@ -556,6 +619,12 @@ void ParticleSystem<dim>::return_to_yield(std::size_t i, bool record) {
 
 template <int dim>
 void ParticleSystem<dim>::advance(double dt) {
+  begin_step(dt);
+  end_step(dt);
+}
+
+template <int dim>
+void ParticleSystem<dim>::begin_step(double dt) {
   const std::size_t n = p_.n_real;
   p_.resize(n); // drop the ghosts: they are rebuilt from the new state
   v_half_.resize(n);
@@ -600,10 +669,17 @@ void ParticleSystem<dim>::advance(double dt) {
   }
   times_.integrate +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - integrate_start).count();
+}
+
+template <int dim>
+void ParticleSystem<dim>::end_step(double dt) {
+  const std::size_t n = p_.n_real;
+  const double hdt = 0.5 * dt;
+  const bool asph = opt_.asph;
   smooth_due_ = asph && opt_.g_smoothing_interval > 0 && (steps_ + 1) % opt_.g_smoothing_interval == 0;
   if (smooth_due_) g_smoothed_.resize(n);
   compute_rates();
-  integrate_start = std::chrono::steady_clock::now();
+  auto integrate_start = std::chrono::steady_clock::now();
 
   // second kick with the new rates, radial return, and p, c of the end-of-step state
   p_.resize(n);
@@ -707,6 +783,7 @@ Snapshot<dim> ParticleSystem<dim>::snapshot() const {
   s.h_lo = h_lo_;
   s.H_at_build = H_at_build_;
   s.h_hi = h_hi_;
+  s.interface_x_at_build = iface_x_at_build_;
   return s;
 }
 
@@ -724,6 +801,7 @@ void ParticleSystem<dim>::restore(const Snapshot<dim>& s) {
   list_radius_ = s.list_radius;
   search_radius_ = s.search_radius;
   ghost_source_ = s.ghost_source;
+  iface_x_at_build_ = s.interface_x_at_build;
   search_.set_lists(s.lists);
   build_pair_index();
   if (opt_.asph) {

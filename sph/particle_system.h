@@ -113,6 +113,7 @@ struct Snapshot {
   std::vector<std::vector<int>> lists;
   std::vector<double> h_lo, h_hi; ///< ASPH: eigenvalue range of H, as the limits last left it
   std::vector<MatD<dim>> H_at_build; ///< ASPH: H of the real particles when the lists were built
+  std::vector<Vec<dim>> interface_x_at_build; ///< interface points when the lists were built
 };
 
 template <int dim>
@@ -129,12 +130,33 @@ public:
   /// whole set are evaluated again at the present state. The system may have started empty.
   void add_particles(const Particles<dim>& more);
 
+  /// Interface points: another solid's points (the FE mesh's nodes, as particles with their
+  /// elements' density and stress) that take part in the real particles' sums with the state
+  /// given here, and receive the reactions; nothing else about them changes here. Set before each
+  /// evaluation of the rates (between begin_step() and end_step(), or before add_particles() or
+  /// refresh_rates()). Pairs among interface points are not summed: their own solid has them.
+  void set_interface(const Particles<dim>& points);
+  std::size_t n_interface() const { return iface_.size(); }
+  /// The real particles' force on each interface point [N], from the last evaluation; with the
+  /// forces on the particles it sums to zero pair by pair.
+  const std::vector<Vec<dim>>& interface_forces() const { return iface_force_; }
+  /// The rate of work into each interface point's internal energy [W]: its side of the SPH energy
+  /// equation, so that interface forces and both sides' energies conserve the total.
+  const std::vector<double>& interface_power() const { return iface_power_; }
+
   /// The largest stable step: CFL on h / (c_L + viscous signal), sqrt(h / |a|), and, in
   /// expansion, rho / |drho/dt| (each times the Courant number).
   TimeStepVote stable_time_step() const;
 
   /// One leapfrog (kick–drift–kick) step; rates at the end of the step are evaluated once.
+  /// The same as begin_step(dt) followed by end_step(dt).
   void advance(double dt);
+  /// The first half of a step: first kick, drift, and the predicted end-of-step state.
+  void begin_step(double dt);
+  /// The second half: rates at the predicted state (with the interface as set), second kick.
+  void end_step(double dt);
+  /// Evaluate the rates again at the present state (the interface changed between steps).
+  void refresh_rates() { compute_rates(); }
 
   /// Throws StateError naming the first particle with a non-finite quantity.
   void check_finite() const;
@@ -202,6 +224,14 @@ private:
   NeighbourSearch<dim> search_;
   std::size_t pair_interactions_ = 0;
   std::vector<std::array<int, 2>> ghost_source_; ///< (real particle, wall) of each ghost
+  Particles<dim> iface_;                       ///< interface points, behind the ghosts in p_
+  std::vector<Vec<dim>> iface_x_at_build_;     ///< their positions when the lists were built
+  std::vector<Vec<dim>> iface_force_;
+  std::vector<double> iface_power_;
+  /// First interface point in p_ (after the real particles and the wall ghosts).
+  std::size_t interface_begin() const { return p_.n_real + ghost_source_.size(); }
+  /// The reactions on the interface points from this evaluation's pair terms.
+  void interface_reactions();
   std::vector<Vec<dim>> x_at_build_;             ///< real positions when the lists were built
   double search_radius_ = 0;
   std::vector<double> list_radius_; ///< per particle (real, then ghost) at the last build

@@ -38,6 +38,7 @@ struct Particles {
   std::vector<double> T;     ///< temperature [K]
   std::vector<int> material; ///< index into the scene's materials
   std::vector<int> origin;   ///< -1: born a particle; otherwise the element it was converted from
+  std::vector<double> born;  ///< when it became a particle [s] (0 for the scene's own)
   std::vector<MatD<dim>> H; ///< ASPH smoothing tensor [m]; empty in SPH runs
   // --- derived each evaluation
   std::vector<double> p; ///< pressure [Pa]
@@ -60,6 +61,7 @@ struct Particles {
     T.resize(n);
     material.resize(n);
     origin.resize(n, -1);
+    born.resize(n, 0.0);
     p.resize(n);
     c.resize(n);
     if (!H.empty()) H.resize(n);
@@ -81,6 +83,7 @@ struct Particles {
     T[to] = src.T[from];
     material[to] = src.material[from];
     origin[to] = src.origin[from];
+    born[to] = src.born[from];
     p[to] = src.p[from];
     c[to] = src.c[from];
     if (!H.empty() && !src.H.empty()) H[to] = src.H[from];

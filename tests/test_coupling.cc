@@ -58,9 +58,11 @@ TEST(Conversion, KeepsMassMomentumAndEnergyToRoundOff) {
   }
   const Sums before = of(solid, {});
   std::vector<sph::Particles<2>> parts;
-  // the impact row (its corner nodes are left without elements) and a few inside
-  for (std::size_t c : {0u, 1u, 2u, 5u, 9u, 10u, 11u, 155u}) // odd ones with an ASPH tensor
-    parts.push_back(coupling::convert_element(solid, c, 1.2, c % 2 == 1));
+  // the impact row (its corner nodes are left without elements) and a few inside; odd ones with
+  // an ASPH tensor, every third into one particle
+  for (std::size_t c : {0u, 1u, 2u, 5u, 9u, 10u, 11u, 155u})
+    parts.push_back(coupling::convert_element(
+        solid, c, {1.2, c % 2 == 1, c % 3 == 0 ? 1 : 0, t}));
   const Sums after = of(solid, parts);
   EXPECT_EQ(solid.n_alive(), 300u - 8u);
   EXPECT_NEAR(after.mass, before.mass, 1e-12 * before.mass);
@@ -85,7 +87,7 @@ TEST(Conversion, SmoothingFollowsTheElementShape) {
                                          dealii::Point<2>(2e-3, 1e-3));
   solid.setup({{0, Eigen::Vector2d(3, 4), 0.0}});
   solid.initialise();
-  const auto p = coupling::convert_element(solid, 0, 1.2, true);
+  const auto p = coupling::convert_element(solid, 0, {1.2, true, 0, 0.0});
   ASSERT_EQ(p.size(), 4u);
   for (std::size_t q = 0; q < 4; ++q) {
     EXPECT_NEAR(p.h[q], 1.2 * std::sqrt(0.5e-6), 1e-15);
@@ -97,4 +99,22 @@ TEST(Conversion, SmoothingFollowsTheElementShape) {
   }
   EXPECT_EQ(solid.n_alive(), 0u);
   EXPECT_EQ(solid.totals().mass, 0.0); // every node orphaned
+}
+
+TEST(Conversion, OneParticlePerElementSpansIt) {
+  fem::Solid<2> solid({iron()}, {}, {});
+  dealii::GridGenerator::hyper_rectangle(solid.triangulation(), dealii::Point<2>(0, 0),
+                                         dealii::Point<2>(2e-3, 1e-3));
+  solid.setup({{0, Eigen::Vector2d(3, 4), 0.0}});
+  solid.initialise();
+  const auto p = coupling::convert_element(solid, 0, {1.2, true, 1, 5e-6});
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NEAR(p.m[0], 7850 * 2e-6, 1e-15);
+  EXPECT_NEAR(p.x[0][0], 1e-3, 1e-15);
+  EXPECT_NEAR(p.x[0][1], 0.5e-3, 1e-15);
+  EXPECT_NEAR(p.h[0], 1.2 * std::sqrt(2e-6), 1e-15);
+  EXPECT_NEAR(p.H[0](0, 0), 1.2 * 2e-3, 1e-15);
+  EXPECT_NEAR(p.H[0](1, 1), 1.2 * 1e-3, 1e-15);
+  EXPECT_EQ(p.born[0], 5e-6);
+  EXPECT_THROW(coupling::convert_element(solid, 0, {1.2, true, 1, 0.0}), std::invalid_argument);
 }
