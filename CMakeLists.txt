@@ -25,7 +25,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/share/cmake/deal.II)
 # Debian 12's libvtk9-dev conflicts with python3-paraview: link ParaView's own VTK build.
-find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOXMLParser
              PATHS /usr/lib/x86_64-linux-gnu/cmake/paraview-5.11/vtk)
 find_package(CLI11 QUIET)
 find_package(GTest REQUIRED)

@@ -1,5 +1,5 @@
-add_library(simulation simulation.cc fem_simulation.cc)
-target_link_libraries(simulation PUBLIC io problems sph fem OpenMP::OpenMP_CXX)
+add_library(simulation simulation.cc fem_simulation.cc hybrid_simulation.cc)
+target_link_libraries(simulation PUBLIC io problems sph fem coupling OpenMP::OpenMP_CXX)
 
 add_executable(impact impact.cc)
 target_link_libraries(impact PRIVATE simulation io)

@@ -77,10 +77,10 @@ void make_mesh(const problems::BodySpec& b, dealii::Triangulation<dim>& tria) {
 } // namespace
 
 template <int dim>
-FemSimulation<dim>::FemSimulation(const problems::Scene& scene, std::string effective_prm)
-    : scene_(scene), effective_prm_(std::move(effective_prm)) {
+std::unique_ptr<fem::Solid<dim>> build_solid(const problems::Scene& scene,
+                                             const fem::FemOptions& options) {
   std::vector<fem::Wall<dim>> walls;
-  for (const auto& w : scene_.walls) {
+  for (const auto& w : scene.walls) {
     fem::Wall<dim> wall;
     for (int d = 0; d < dim; ++d) {
       wall.point[d] = w.point[d];
@@ -88,22 +88,31 @@ FemSimulation<dim>::FemSimulation(const problems::Scene& scene, std::string effe
     }
     walls.push_back(wall);
   }
-  if (scene_.bodies.size() != 1)
-    throw std::invalid_argument("an FE scene has one body for now (" +
-                                std::to_string(scene_.bodies.size()) +
+  std::vector<const problems::BodySpec*> meshed;
+  for (const auto& b : scene.bodies)
+    if (b.meshed) meshed.push_back(&b);
+  if (meshed.size() != 1)
+    throw std::invalid_argument("a scene has one meshed body for now (" +
+                                std::to_string(meshed.size()) +
                                 " given): meshes of several bodies are not merged yet");
-  solid_ = std::make_unique<fem::Solid<dim>>(scene_.materials, scene_.fem, walls);
-  const auto& b = scene_.bodies[0];
-  make_mesh<dim>(b, solid_->triangulation());
-  for (const auto& cell : solid_->triangulation().active_cell_iterators())
+  auto solid = std::make_unique<fem::Solid<dim>>(scene.materials, options, walls);
+  const auto& b = *meshed[0];
+  make_mesh<dim>(b, solid->triangulation());
+  for (const auto& cell : solid->triangulation().active_cell_iterators())
     cell->set_material_id(0);
   fem::Part<dim> part;
   part.material = b.material;
   for (int d = 0; d < dim; ++d)
     part.velocity[d] = b.velocity[d];
   part.internal_energy = b.internal_energy;
-  solid_->setup({part});
+  solid->setup({part});
+  return solid;
 }
+
+template <int dim>
+FemSimulation<dim>::FemSimulation(const problems::Scene& scene, std::string effective_prm)
+    : scene_(scene), effective_prm_(std::move(effective_prm)),
+      solid_(build_solid<dim>(scene_, scene_.fem)) {}
 
 template <int dim>
 problems::Observables measure_fem(const problems::Scene& scene, const fem::Solid<dim>& solid) {
@@ -111,13 +120,16 @@ problems::Observables measure_fem(const problems::Scene& scene, const fem::Solid
   using V = Eigen::Matrix<double, dim, 1>;
   V lo = V::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   double r = 0;
+  std::vector<double> centre(3, 0.0);
+  for (const auto& b : scene.bodies)
+    if (b.meshed && !b.centre.empty()) centre = b.centre;
   for (std::size_t k = 0; k < solid.n_nodes(); ++k) {
     if (!(solid.nodal_masses()[k] > 0)) continue;
     const V& x = solid.positions()[k];
     lo = lo.cwiseMin(x);
     hi = hi.cwiseMax(x);
     if constexpr (dim == 3)
-      r = std::max(r, std::hypot(x[0] - scene.bodies[0].centre[0], x[2] - scene.bodies[0].centre[2]));
+      r = std::max(r, std::hypot(x[0] - centre[0], x[2] - centre[2]));
   }
   problems::Observables obs{{"final_height_m", hi[1] - lo[1]}, {"final_width_m", hi[0] - lo[0]}};
   if constexpr (dim == 3) obs.emplace_back("final_diameter_m", 2 * r);
@@ -260,6 +272,8 @@ void FemSimulation<dim>::run() {
 
 template class FemSimulation<2>;
 template class FemSimulation<3>;
+template std::unique_ptr<fem::Solid<2>> build_solid<2>(const problems::Scene&, const fem::FemOptions&);
+template std::unique_ptr<fem::Solid<3>> build_solid<3>(const problems::Scene&, const fem::FemOptions&);
 template problems::Observables measure_fem<2>(const problems::Scene&, const fem::Solid<2>&);
 template problems::Observables measure_fem<3>(const problems::Scene&, const fem::Solid<3>&);
 

@@ -35,6 +35,11 @@ class FemSimulation {
   io::RunSummary summary_;
 };
 
+/// The scene's one meshed body as a Solid, set up (not initialised).
+template <int dim>
+std::unique_ptr<fem::Solid<dim>> build_solid(const problems::Scene& scene,
+                                             const fem::FemOptions& options);
+
 /// Observables of an FE run, from the nodes: final_height_m (extent along y), final_width_m
 /// (extent along x) and, in 3D, final_diameter_m (twice the largest distance from the y axis
 /// through the body's centre).

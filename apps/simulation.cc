@@ -5,6 +5,7 @@
 #include "apps/simulation.h"
 
 #include "apps/fem_simulation.h"
+#include "apps/hybrid_simulation.h"
 
 #include "io/checkpoint.h"
 #include "io/output.h"
@@ -183,6 +184,19 @@ io::RunSummary run_scene(const problems::Scene& scene, const std::string& effect
       return sim.summary();
     }
     throw std::invalid_argument(scene.file + ": Method = fem needs Dimension = 2 or 3");
+  }
+  if (scene.method == problems::Method::hybrid) {
+    if (scene.dim == 2) {
+      HybridSimulation<2> sim(scene, effective_prm);
+      sim.run();
+      return sim.summary();
+    }
+    if (scene.dim == 3) {
+      HybridSimulation<3> sim(scene, effective_prm);
+      sim.run();
+      return sim.summary();
+    }
+    throw std::invalid_argument(scene.file + ": Method = hybrid needs Dimension = 2 or 3");
   }
   switch (scene.dim) {
   case 1: {

@@ -660,6 +660,10 @@ void Solid<dim>::write_vtu(const std::string& path, double time, long step) {
 
   dealii::DataOut<dim> out;
   out.attach_dof_handler(dof_handler_);
+  // converted elements are particles now: the live mesh only
+  out.set_cell_selection([this](const typename dealii::Triangulation<dim>::cell_iterator& cell) {
+    return cell->is_active() && alive_[cell->active_cell_index()] != 0;
+  });
   const std::vector<std::string> names(dim, "velocity_m_per_s");
   const std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation> kinds(
       dim, dealii::DataComponentInterpretation::component_is_part_of_vector);

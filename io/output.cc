@@ -8,7 +8,6 @@
 
 #include <Eigen/Eigenvalues>
 
-#include <deal.II/base/data_out_base.h>
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
@@ -17,7 +16,9 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkXMLDataElement.h>
 #include <vtkXMLPolyDataWriter.h>
+#include <vtkXMLUtilities.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -158,7 +159,7 @@ void FrameWriter::write(const sph::ParticleSystem<dim>& system, double time, lon
     pd->AddArray(a);
 
   std::ostringstream name;
-  name << "frames/" << prefix_ << "_" << std::setw(6) << std::setfill('0') << records_.size() << ".vtp";
+  name << "frames/" << prefix_ << "_" << std::setw(6) << std::setfill('0') << frames_ << ".vtp";
   const fs::path final_path = fs::path(dir_) / name.str();
   const std::string tmp = final_path.string() + ".tmp";
   vtkNew<vtkXMLPolyDataWriter> writer;
@@ -170,13 +171,41 @@ void FrameWriter::write(const sph::ParticleSystem<dim>& system, double time, lon
   fs::rename(tmp, final_path);
   (void)step;
 
-  records_.emplace_back(time, name.str());
+  records_.push_back({time, name.str(), 0});
+  ++frames_;
+  write_series();
+}
+
+void FrameWriter::add_part(double time, const std::string& file, int part) {
+  records_.push_back({time, file, part});
   write_series();
 }
 
 void FrameWriter::write_series() const {
+  // <VTKFile type="Collection"><Collection><DataSet timestep part file/>...
+  vtkNew<vtkXMLDataElement> root, collection;
+  root->SetName("VTKFile");
+  root->SetAttribute("type", "Collection");
+  root->SetAttribute("version", "0.1");
+  root->SetAttribute("byte_order", "LittleEndian");
+  collection->SetName("Collection");
+  for (const auto& r : records_) {
+    vtkNew<vtkXMLDataElement> set;
+    set->SetName("DataSet");
+    std::ostringstream time;
+    time << std::setprecision(17) << r.time;
+    set->SetAttribute("timestep", time.str().c_str());
+    set->SetAttribute("group", "");
+    set->SetIntAttribute("part", r.part);
+    set->SetAttribute("file", r.file.c_str());
+    collection->AddNestedElement(set);
+  }
+  root->AddNestedElement(collection);
   std::ostringstream out;
-  dealii::DataOutBase::write_pvd_record(out, records_);
+  out << "<?xml version=\"1.0\"?>\n";
+  vtkIndent indent;
+  vtkXMLUtilities::FlattenElement(root, out, &indent);
+  out << "\n";
   write_atomically((fs::path(dir_) / (basename_ + ".pvd")).string(), out.str());
 }
 

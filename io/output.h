@@ -1,7 +1,8 @@
 /**
  * @file io/output.h
  * @brief ParaView output: one VTP file of the particles per frame (VTK's XML writer) and one
- *        .pvd series listing them (deal.II's PVD record). Every file is written atomically.
+ *        .pvd series listing them, with other parts of the same frame (the FE mesh's VTU) beside
+ *        them (written with VTK's XML elements). Every file is written atomically.
  */
 #pragma once
 
@@ -21,16 +22,27 @@ public:
   /// Frames go to `dir`/frames/`prefix`_NNNNNN.vtp, the series to `dir`/`basename`.pvd.
   FrameWriter(std::string dir, std::string basename, std::string prefix = "particles");
 
+  /// The particles as part 0 of the frame at `time`.
   template <int dim>
   void write(const sph::ParticleSystem<dim>& system, double time, long step);
+  /// Another part of the frame at `time` (a file written by someone else, relative to `dir`).
+  void add_part(double time, const std::string& file, int part);
 
-  std::size_t frames() const { return records_.size(); }
+  /// Frames of the particles written so far.
+  std::size_t frames() const { return frames_; }
+  const std::string& dir() const { return dir_; }
 
 private:
   void write_series() const;
 
+  struct Record {
+    double time;
+    std::string file;
+    int part;
+  };
   std::string dir_, basename_, prefix_;
-  std::vector<std::pair<double, std::string>> records_;
+  std::vector<Record> records_;
+  std::size_t frames_ = 0;
 };
 
 } // namespace io

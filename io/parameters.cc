@@ -21,7 +21,7 @@ namespace Patterns = dealii::Patterns;
 
 namespace {
 
-const char* method_names = "sph|asph|fem";
+const char* method_names = "sph|asph|fem|hybrid";
 const char* eos_names = "mie_gruneisen|tillotson|ideal_gas|stiffened_gas|linear";
 const char* strength_names = "none|elastic_perfectly_plastic|johnson_cook";
 
@@ -101,6 +101,9 @@ void declare_body(ParameterHandler& ph) {
   ph.declare_entry("Shape", "block", Patterns::Selection("block|disc_rings|cylinder|mesh_file"),
                    "cylinder: 3D, FE only, axis along y; mesh_file: FE only, a Gmsh file");
   ph.declare_entry("Material", "1", Patterns::Integer(1, 16), "1-based material number");
+  ph.declare_entry("Discretisation", "auto", Patterns::Selection("auto|mesh|particles"),
+                   "auto: a mesh with Method = fem or hybrid, particles otherwise; hybrid scenes "
+                   "may have particle bodies beside the one mesh");
   ph.declare_entry("Lower corner", "0, 0", doubles(), "block: corner [m]");
   ph.declare_entry("Size", "1, 1", doubles(), "block: edge lengths [m]");
   ph.declare_entry("Particles", "10, 10", Patterns::List(Patterns::Integer(1, 100000), 1, 3, ","),
@@ -140,6 +143,21 @@ void declare_all(ParameterHandler& ph, const Counts& n) {
                    "stop (exit 3) if the stable step falls below this fraction of the first; 0: off");
   ph.declare_entry("Maximum particles", "50000000", Patterns::Integer(1),
                    "refuse a scene whose bodies make more particles than this (memory guard)");
+  ph.leave_subsection();
+  ph.enter_subsection("Coupling");
+  ph.declare_entry("Particle method", "asph", Patterns::Selection("sph|asph"),
+                   "hybrid: what converted elements become");
+  ph.declare_entry("Plastic strain limit", "0", Patterns::Double(0),
+                   "hybrid: convert an element above this mean equivalent plastic strain; 0: off");
+  ph.declare_entry("Jacobian ratio limit", "0", Patterns::Double(0, 1),
+                   "hybrid: convert an element below this min/max det J over its Gauss points; 0: off");
+  ph.declare_entry("Time step ratio limit", "0", Patterns::Double(0, 1),
+                   "hybrid: convert an element whose stable step falls below this fraction of its "
+                   "initial one; 0: off (inverted elements always convert)");
+  ph.declare_entry("Particles per element", "0", Patterns::Integer(0, 8),
+                   "hybrid: 1, or 2^dim (one per Gauss point); 0: 2^dim");
+  ph.declare_entry("Convert at start", "false", Patterns::Bool(),
+                   "hybrid: convert the whole mesh at t = 0 (to compare with a particle run)");
   ph.leave_subsection();
   ph.enter_subsection("FEM");
   ph.declare_entry("Linear viscosity", "0.06", Patterns::Double(0, 10),
@@ -353,6 +371,13 @@ public:
               : shape == "disc_rings" ? problems::BodySpec::Shape::disc_rings
               : shape == "cylinder"   ? problems::BodySpec::Shape::cylinder
                                       : problems::BodySpec::Shape::mesh_file;
+    const std::string disc = ph_.get("Discretisation");
+    const bool mesh_method = method_ == problems::Method::fem || method_ == problems::Method::hybrid;
+    b.meshed = disc == "auto" ? mesh_method : disc == "mesh";
+    if (b.meshed && !mesh_method)
+      throw ParameterError(file_ + ": " + sec + "/Discretisation = mesh needs Method = fem or hybrid");
+    if (!b.meshed && method_ == problems::Method::fem)
+      throw ParameterError(file_ + ": " + sec + "/Discretisation = particles needs a particle or hybrid Method");
     b.elements = get_ints(ph_, "Elements");
     b.refinements = int(ph_.get_integer("Refinements"));
     b.material = ph_.get_integer("Material") - 1;
@@ -371,10 +396,10 @@ public:
       require_length(sec, "Particles", b.counts.size(), dim);
       for (double s : b.size)
         if (!(s > 0)) throw ParameterError(file_ + ": " + sec + "/Size must be positive");
-      if (method_ == problems::Method::fem) require_length(sec, "Elements", b.elements.size(), dim);
+      if (b.meshed) require_length(sec, "Elements", b.elements.size(), dim);
     } else if (b.shape == problems::BodySpec::Shape::mesh_file) {
-      if (method_ != problems::Method::fem)
-        throw ParameterError(file_ + ": " + sec + "/Shape = mesh_file needs Method = fem");
+      if (!b.meshed)
+        throw ParameterError(file_ + ": " + sec + "/Shape = mesh_file needs a meshed body (Method = fem or hybrid)");
       std::filesystem::path mesh = ph_.get("Mesh file");
       if (mesh.empty()) throw ParameterError(file_ + ": " + sec + "/Mesh file is empty");
       if (mesh.is_relative()) mesh = std::filesystem::path(file_).parent_path() / mesh;
@@ -383,8 +408,8 @@ public:
       b.mesh_file = mesh.string();
       b.mesh_scale = ph_.get_double("Mesh scale");
     } else if (b.shape == problems::BodySpec::Shape::cylinder) {
-      if (dim != 3 || method_ != problems::Method::fem)
-        throw ParameterError(file_ + ": " + sec + "/Shape = cylinder needs Dimension = 3 and Method = fem");
+      if (dim != 3 || !b.meshed)
+        throw ParameterError(file_ + ": " + sec + "/Shape = cylinder needs Dimension = 3 and a meshed body");
       b.centre = get_doubles(ph_, "Centre");
       require_length(sec, "Centre", b.centre.size(), dim);
       b.radius = ph_.get_double("Radius");
@@ -462,8 +487,26 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   const std::string method = ph.get("Method");
   sc.method = method == "asph" ? problems::Method::asph
               : method == "fem" ? problems::Method::fem
+              : method == "hybrid" ? problems::Method::hybrid
                                 : problems::Method::sph;
   sc.sph.asph = sc.method == problems::Method::asph;
+  if (sc.method == problems::Method::hybrid) {
+    ph.enter_subsection("Coupling");
+    auto& k = sc.coupling;
+    k.asph = ph.get("Particle method") == "asph";
+    k.plastic_strain = ph.get_double("Plastic strain limit");
+    k.jacobian_ratio = ph.get_double("Jacobian ratio limit");
+    k.time_step_ratio = ph.get_double("Time step ratio limit");
+    k.per_element = int(ph.get_integer("Particles per element"));
+    k.convert_at_start = ph.get_bool("Convert at start");
+    ph.leave_subsection();
+    const int full = 1 << sc.dim;
+    if (k.per_element != 0 && k.per_element != 1 && k.per_element != full)
+      throw ParameterError(file + ": Coupling/Particles per element = " + std::to_string(k.per_element) +
+                           ": 1 or " + std::to_string(full) + " in " + std::to_string(sc.dim) + "D");
+    if (sc.dim == 1) throw ParameterError(file + ": Method = hybrid needs Dimension = 2 or 3");
+    sc.sph.asph = k.asph;
+  }
 
   ph.enter_subsection("Time");
   sc.end_time = ph.get_double("End time");
@@ -514,7 +557,7 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   double particles = 0;
   for (const auto& b : sc.bodies) {
     double count = 1;
-    if (sc.method == problems::Method::fem) {
+    if (b.meshed) {
       for (int c : b.elements) count *= c;
       count *= std::pow(2.0, sc.dim * b.refinements) * (b.shape == problems::BodySpec::Shape::cylinder ? 5 : 1);
     } else if (b.shape == problems::BodySpec::Shape::block)

@@ -28,6 +28,18 @@ std::string to_json(const RunSummary& s) {
     j["run"]["nodes"] = s.nodes;
     j["run"]["element_updates_per_s"] = s.element_updates_per_s;
   }
+  if (s.hybrid) {
+    nlohmann::ordered_json by = nlohmann::ordered_json::object();
+    for (const auto& [k, v] : s.conversions_by_criterion) by[k] = v;
+    j["coupling"] = {{"conversions", s.conversions},
+                     {"by_criterion", by},
+                     {"elements_alive", s.elements_alive},
+                     {"interface_work_J", s.interface_work_J},
+                     {"interface_heat_J", s.interface_heat_J},
+                     {"conversion_mass_rel", s.conversion_mass_rel},
+                     {"conversion_momentum_rel", s.conversion_momentum_rel},
+                     {"conversion_energy_rel", s.conversion_energy_rel}};
+  }
   j["conservation"] = {
       {"mass_rel", s.mass_rel}, {"momentum_rel", s.momentum_rel}, {"energy_rel", s.energy_rel}};
   nlohmann::ordered_json obs = nlohmann::ordered_json::object();

@@ -21,6 +21,15 @@ struct RunSummary {
   std::size_t elements = 0, nodes = 0; ///< FE scenes
   double element_updates_per_s = 0;
   double mass_rel = 0, momentum_rel = 0, energy_rel = 0;
+  /// Hybrid scenes: conversions in all and per criterion, elements left, the interface's work on
+  /// the mesh and the energy it moved into the elements [J], the largest relative mismatch of
+  /// mass, momentum and energy over the conversions (the log is DIR/conversions.csv).
+  bool hybrid = false;
+  long conversions = 0;
+  problems::Observables conversions_by_criterion;
+  std::size_t elements_alive = 0;
+  double interface_work_J = 0, interface_heat_J = 0;
+  double conversion_mass_rel = 0, conversion_momentum_rel = 0, conversion_energy_rel = 0;
   std::string status = "completed"; ///< or the error that stopped the run
   problems::Observables observables;
 };

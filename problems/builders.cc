@@ -18,6 +18,8 @@ std::string to_string(Method m) {
     return "asph";
   case Method::fem:
     return "fem";
+  case Method::hybrid:
+    return "hybrid";
   }
   return "unknown";
 }
@@ -102,7 +104,8 @@ void add_body(const Scene& scene, const BodySpec& body, sph::Particles<dim>& out
 template <int dim>
 sph::Particles<dim> build_particles(const Scene& scene) {
   sph::Particles<dim> out;
-  for (const auto& b : scene.bodies) add_body<dim>(scene, b, out);
+  for (const auto& b : scene.bodies)
+    if (!b.meshed) add_body<dim>(scene, b, out);
   out.n_real = out.size();
   return out;
 }

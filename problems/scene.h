@@ -16,7 +16,7 @@
 
 namespace problems {
 
-enum class Method { sph, asph, fem };
+enum class Method { sph, asph, fem, hybrid };
 
 /// A body of particles on a lattice.
 struct BodySpec {
@@ -35,6 +35,17 @@ struct BodySpec {
   double mesh_scale = 1;            ///< FE, mesh_file: its coordinates times this are metres
   std::vector<double> velocity;     ///< initial velocity [m/s]
   double internal_energy = 0;       ///< initial specific internal energy [J/kg]
+  bool meshed = false;              ///< FE mesh (fem, hybrid) or particles (sph, asph, hybrid)
+};
+
+/// The FE–particle coupling of a hybrid scene (see coupling/hybrid.h); criteria are off at 0.
+struct CouplingSpec {
+  bool asph = true;            ///< converted elements become ASPH (else SPH) particles
+  double plastic_strain = 0;   ///< convert above this mean equivalent plastic strain
+  double jacobian_ratio = 0;   ///< convert below this min/max det J
+  double time_step_ratio = 0;  ///< convert below this fraction of the initial element step
+  int per_element = 0;         ///< particles per converted element: 1 or 2^dim (0: 2^dim)
+  bool convert_at_start = false; ///< the whole mesh converts at t = 0 (for comparisons)
 };
 
 struct WallSpec {
@@ -57,6 +68,7 @@ struct Scene {
   double smoothing_factor = 1.2; ///< h = factor x particle spacing
   sph::SphOptions sph;
   fem::FemOptions fem;
+  CouplingSpec coupling;
 
   std::vector<materials::Material> materials;
   std::vector<BodySpec> bodies;

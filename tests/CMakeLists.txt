@@ -26,7 +26,7 @@ set_tests_properties(cli_checks PROPERTIES LABELS unit)
 
 # regression: the paper's scenes, run by the real executable, then checked
 set(IMPACT_TEST_OUTPUT ${PROJECT_BINARY_DIR}/test-output)
-foreach(variant sph asph fem)
+foreach(variant sph asph fem hybrid)
   add_test(NAME run_taylor_plate_${variant}
            COMMAND impact run ${PROJECT_SOURCE_DIR}/problems/taylor_plate/${variant}.prm
                    --output ${IMPACT_TEST_OUTPUT}/taylor_plate_${variant} --quiet)
@@ -57,6 +57,9 @@ set_tests_properties(regression_plate_penetration_sph PROPERTIES FIXTURES_REQUIR
 add_test(NAME regression_taylor_plate_fem COMMAND regression_tests --gtest_filter=TaylorPlate.Fem*)
 set_tests_properties(regression_taylor_plate_fem PROPERTIES FIXTURES_REQUIRED taylor_plate_fem
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
+add_test(NAME regression_taylor_plate_hybrid COMMAND regression_tests --gtest_filter=TaylorPlate.Hybrid*)
+set_tests_properties(regression_taylor_plate_hybrid PROPERTIES FIXTURES_REQUIRED taylor_plate_hybrid
+                     ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
 add_test(NAME regression_taylor_plate_asph COMMAND regression_tests --gtest_filter=TaylorPlate.Asph*)
 set_tests_properties(regression_taylor_plate_asph PROPERTIES FIXTURES_REQUIRED taylor_plate_asph
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
@@ -85,6 +88,12 @@ if(PVBATCH AND XVFB_RUN)
                        FIXTURES_REQUIRED plate_penetration_sph LABELS regression TIMEOUT 300)
   set_tests_properties(paraview_taylor_plate_asph_ellipses PROPERTIES
                        FIXTURES_REQUIRED taylor_plate_asph LABELS regression TIMEOUT 300)
+  add_test(NAME paraview_taylor_plate_hybrid
+           COMMAND ${XVFB_RUN} -a -n 97 -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_hybrid.py
+                   ${IMPACT_TEST_OUTPUT}/taylor_plate_hybrid/taylor_plate_hybrid.pvd
+                   ${IMPACT_TEST_OUTPUT}/taylor_plate_hybrid/final_hybrid.png)
+  set_tests_properties(paraview_taylor_plate_hybrid PROPERTIES FIXTURES_REQUIRED taylor_plate_hybrid
+                       LABELS regression TIMEOUT 300)
   foreach(run taylor_plate_fem taylor_bar_3d_fem)
     add_test(NAME paraview_${run}
              COMMAND ${XVFB_RUN} -a -n 99 -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_mesh.py
@@ -105,6 +114,6 @@ target_compile_definitions(stability_tests PRIVATE IMPACT_SOURCE_DIR="${PROJECT_
 gtest_discover_tests(stability_tests PROPERTIES LABELS stability DISCOVERY_TIMEOUT 60)
 
 # FE -> particle conversion
-add_executable(coupling_tests test_coupling.cc)
+add_executable(coupling_tests test_coupling.cc test_hybrid.cc)
 target_link_libraries(coupling_tests PRIVATE coupling GTest::gtest_main)
 gtest_discover_tests(coupling_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -25,7 +25,8 @@ nlohmann::json summary(const std::string& run) {
 
 /// A Taylor plate run reached 100 us (every step passed the non-finite guard) with its final shape
 /// inside [2.00, 2.25] cm x [1.45, width_max] cm, exact mass and an energy error under energy_max.
-static void expect_taylor_plate(const nlohmann::json& s, double width_max, double energy_max) {
+static void expect_taylor_plate(const nlohmann::json& s, double width_max, double energy_max,
+                                double mass_max = 0) {
   EXPECT_EQ(s["status"], "completed");
   EXPECT_NEAR(s["run"]["end_time_s"].get<double>(), 1e-4, 1e-12);
   const double height = s["observables"]["final_height_m"];
@@ -35,7 +36,7 @@ static void expect_taylor_plate(const nlohmann::json& s, double width_max, doubl
   EXPECT_LE(height, 0.0225);
   EXPECT_GE(width, 0.0145);
   EXPECT_LE(width, width_max);
-  EXPECT_EQ(s["conservation"]["mass_rel"].get<double>(), 0.0);
+  EXPECT_LE(s["conservation"]["mass_rel"].get<double>(), mass_max);
   EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), energy_max);
 }
 
@@ -60,6 +61,26 @@ TEST(TaylorPlate, FemShapeBesideTheParticleRows) {
   const auto s = summary("taylor_plate_fem");
   EXPECT_EQ(s["run"]["elements"].get<int>(), 1340);
   expect_taylor_plate(s, 0.0200, 1.5e-2);
+}
+
+TEST(TaylorPlate, HybridShapeWithinTheIssueBounds) {
+  // the FE plate converting into ASPH particles near the impact face: the issue's bounds
+  // [2.00, 2.25] x [1.45, 1.85] cm (EPIC-2 2.11 x 1.70). Energy: as the FE run, the node row that
+  // stops at the wall (8.4e-3 there); mass to the round-off of the conversions.
+  const auto s = summary("taylor_plate_hybrid");
+  expect_taylor_plate(s, 0.0185, 1.5e-2, 1e-12);
+  const auto& k = s["coupling"];
+  const long conversions = k["conversions"];
+  std::printf("%ld conversions, %ld elements left, %zu particles\n", conversions,
+              k["elements_alive"].get<long>(), s["run"]["particles"].get<std::size_t>());
+  EXPECT_GT(conversions, 0);
+  EXPECT_LT(conversions, 1340); // the upper plate stays a mesh
+  EXPECT_EQ(s["run"]["particles"].get<long>(), 4 * conversions);
+  EXPECT_EQ(k["elements_alive"].get<long>() + conversions, 1340);
+  // every conversion moved mass, momentum and energy exactly (relative 1e-12)
+  EXPECT_LT(k["conversion_mass_rel"].get<double>(), 1e-12);
+  EXPECT_LT(k["conversion_momentum_rel"].get<double>(), 1e-12);
+  EXPECT_LT(k["conversion_energy_rel"].get<double>(), 1e-12);
 }
 
 TEST(PlatePenetration, SphCraterAndDebrisWithinTable3) {

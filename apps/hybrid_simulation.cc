@@ -1,0 +1,280 @@
+/**
+ * @file apps/hybrid_simulation.cc
+ * @brief The hybrid run (see hybrid_simulation.h).
+ */
+#include "apps/hybrid_simulation.h"
+
+#include "apps/fem_simulation.h"
+#include "apps/run_loop.h"
+#include "io/checkpoint.h"
+#include "io/output.h"
+#include "io/progress.h"
+#include "problems/builders.h"
+#include "problems/observables.h"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace app {
+
+namespace fs = std::filesystem;
+
+template <int dim>
+HybridSimulation<dim>::HybridSimulation(const problems::Scene& scene, std::string effective_prm)
+    : scene_(scene), effective_prm_(std::move(effective_prm)) {
+  if (!scene_.restart_file.empty())
+    throw std::invalid_argument(scene_.file + ": --restart is not available for hybrid scenes yet");
+  fem::FemOptions fe = scene_.fem;
+  fe.keep_failed = true; // inverted elements convert
+  solid_ = build_solid<dim>(scene_, fe);
+  sph::SphOptions sph = scene_.sph;
+  sph.asph = scene_.coupling.asph;
+  particles_ = std::make_unique<sph::ParticleSystem<dim>>(
+      scene_.materials, sph, problems::build_walls<dim>(scene_),
+      problems::build_particles<dim>(scene_));
+  coupling::HybridOptions opt;
+  opt.criteria = {scene_.coupling.plastic_strain, scene_.coupling.jacobian_ratio,
+                  scene_.coupling.time_step_ratio};
+  opt.convert = {scene_.smoothing_factor, scene_.coupling.asph, scene_.coupling.per_element, 0.0};
+  hybrid_ = std::make_unique<coupling::Hybrid<dim>>(*solid_, *particles_, opt);
+}
+
+template <int dim>
+problems::Observables measure_hybrid(const problems::Scene& scene, const fem::Solid<dim>& solid,
+                                     const sph::ParticleSystem<dim>& particles) {
+  const auto& p = particles.particles();
+  const auto& mats = particles.materials();
+  if (scene.name == "plate_penetration") {
+    // the live nodes as points of their material, beside the particles
+    sph::Particles<dim> all = p;
+    all.resize(p.n_real);
+    for (std::size_t k = 0; k < solid.n_nodes(); ++k) {
+      if (!(solid.nodal_masses()[k] > 0)) continue;
+      const std::size_t i = all.size();
+      all.resize(i + 1);
+      all.x[i] = solid.positions()[k];
+      all.v[i] = solid.velocities()[k];
+      all.m[i] = solid.nodal_masses()[k];
+      all.material[i] = solid.node_state(k).material;
+    }
+    all.n_real = all.size();
+    return problems::measure<dim>(scene, all);
+  }
+  if (scene.name != "taylor_plate" && scene.name != "taylor_bar_3d") return {};
+  // extents along the wall normal n from the wall, and across it
+  const auto walls = problems::build_walls<dim>(scene);
+  if (walls.empty()) return {};
+  const sph::Vec<dim> n = walls[0].normal.normalized();
+  double top = -std::numeric_limits<double>::infinity(), lo = -top, hi = top;
+  auto add = [&](const sph::Vec<dim>& x, double half) {
+    top = std::max(top, (x - walls[0].point).dot(n) + half);
+    if constexpr (dim == 2) {
+      const double across = x[0] * -n[1] + x[1] * n[0];
+      lo = std::min(lo, across - half);
+      hi = std::max(hi, across + half);
+    } else {
+      const sph::Vec<dim> d = x - walls[0].point;
+      const double r = (d - d.dot(n) * n).norm();
+      hi = std::max(hi, r + half);
+      lo = std::min(lo, -r - half);
+    }
+  };
+  for (std::size_t k = 0; k < solid.n_nodes(); ++k)
+    if (solid.nodal_masses()[k] > 0) add(solid.positions()[k], 0.0);
+  for (std::size_t i = 0; i < p.n_real; ++i)
+    add(p.x[i], 0.5 * std::pow(p.m[i] / mats[std::size_t(p.material[i])].density, 1.0 / dim));
+  return {{"final_height_m", top}, {"final_width_m", hi - lo}};
+}
+
+template <int dim>
+void HybridSimulation<dim>::fill_summary(long steps, double t, double wall_s, double pairs) {
+  const auto now = hybrid_->totals();
+  auto& s = summary_;
+  s.scene = scene_.name;
+  s.variant = scene_.variant;
+  s.method = problems::to_string(scene_.method);
+  s.dim = dim;
+  s.steps = steps;
+  s.end_time = t;
+  s.wall_s = wall_s;
+  s.threads = omp_get_max_threads();
+  s.particles = particles_->n_real();
+  s.pair_interactions_per_s = wall_s > 0 ? pairs / wall_s : 0.0;
+  s.elements = solid_->n_cells();
+  s.nodes = solid_->n_nodes();
+  s.element_updates_per_s = 0;
+  s.mass_rel = std::abs(now.mass - initial_.mass) / initial_.mass;
+  s.momentum_rel = initial_.momentum_scale > 0
+                       ? (now.momentum - initial_.momentum).norm() / initial_.momentum_scale
+                       : (now.momentum - initial_.momentum).norm();
+  const double e0 = std::abs(initial_.total());
+  s.energy_rel = e0 > 0 ? std::abs(now.total() - initial_.total()) / e0 : 0.0;
+  s.hybrid = true;
+  const auto& log = hybrid_->log();
+  s.conversions = long(log.size());
+  std::map<std::string, double> by;
+  s.conversion_mass_rel = s.conversion_momentum_rel = s.conversion_energy_rel = 0;
+  for (const auto& ev : log) {
+    by[ev.criterion] += 1;
+    s.conversion_mass_rel =
+        std::max(s.conversion_mass_rel, std::abs(ev.mass_after - ev.mass_before) / ev.mass_before);
+    double dp = 0;
+    for (int d = 0; d < 3; ++d)
+      dp += std::pow(ev.momentum_after[d] - ev.momentum_before[d], 2);
+    if (ev.momentum_scale > 0)
+      s.conversion_momentum_rel =
+          std::max(s.conversion_momentum_rel, std::sqrt(dp) / ev.momentum_scale);
+    if (ev.energy_before != 0)
+      s.conversion_energy_rel =
+          std::max(s.conversion_energy_rel,
+                   std::abs(ev.energy_after - ev.energy_before) / std::abs(ev.energy_before));
+  }
+  s.conversions_by_criterion.assign(by.begin(), by.end());
+  s.elements_alive = solid_->n_alive();
+  s.interface_work_J = hybrid_->interface_work();
+  s.interface_heat_J = hybrid_->interface_heat();
+  s.observables = measure_hybrid<dim>(scene_, *solid_, *particles_);
+  s.observables.emplace_back("conversions", double(log.size()));
+}
+
+namespace {
+
+/// DIR/conversions.csv: one line per conversion event.
+template <class Log>
+std::string conversion_table(const Log& log) {
+  std::ostringstream out;
+  out << std::setprecision(17);
+  out << "element,t_s,step,criterion,particles,mass_before_kg,mass_after_kg,"
+         "px_before,py_before,pz_before,px_after,py_after,pz_after,energy_before_J,energy_after_J\n";
+  for (const auto& ev : log) {
+    out << ev.element << "," << ev.time << "," << ev.step << "," << ev.criterion << ","
+        << ev.particles << "," << ev.mass_before << "," << ev.mass_after;
+    for (double v : ev.momentum_before)
+      out << "," << v;
+    for (double v : ev.momentum_after)
+      out << "," << v;
+    out << "," << ev.energy_before << "," << ev.energy_after << "\n";
+  }
+  return out.str();
+}
+
+} // namespace
+
+template <int dim>
+void HybridSimulation<dim>::run() {
+  if (scene_.threads > 0) omp_set_num_threads(scene_.threads);
+  const fs::path dir(scene_.output_dir);
+  fs::create_directories(dir / "frames");
+  if (!effective_prm_.empty())
+    io::write_atomically((dir / "parameters.prm").string(), effective_prm_);
+  const std::string summary_path = (dir / "summary.json").string();
+  const std::string base = scene_.name + (scene_.variant.empty() ? "" : "_" + scene_.variant);
+  const auto start = std::chrono::steady_clock::now();
+  auto wall = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  io::Progress progress(scene_.quiet, scene_.end_time);
+  io::FrameWriter writer(scene_.output_dir, base, "particles");
+
+  double t = 0, pairs = 0;
+  long step = 0, last_frame = -1;
+  std::size_t logged = 0;
+  std::ostringstream history;
+  history << "t_s,particles,elements_alive,conversions,kinetic_J,internal_J,interface_work_J\n";
+
+  hybrid_->initialise();
+  if (scene_.coupling.convert_at_start) {
+    std::vector<std::size_t> all(solid_->n_cells());
+    for (std::size_t c = 0; c < all.size(); ++c)
+      all[c] = c;
+    hybrid_->convert_elements(all, 0.0, 0, "at start");
+  }
+  initial_ = hybrid_->totals();
+
+  struct Model {
+    HybridSimulation& sim;
+    double& t;
+    long& step;
+    double& pairs;
+    long& last_frame;
+    std::size_t& logged;
+    std::ostringstream& history;
+    io::FrameWriter& writer;
+    const std::string& summary_path;
+    std::function<double()> wall;
+
+    StepLimit limit() const {
+      const auto v = sim.hybrid_->stable_time_step();
+      return {v.dt, v.reason, v.where};
+    }
+    void advance(double dt, double t_new, long step_new) {
+      sim.hybrid_->advance(dt, t_new, step_new);
+      pairs += double(sim.particles_->pair_interactions());
+    }
+    void check() const {
+      sim.solid_->check_finite();
+      sim.particles_->check_finite();
+    }
+    void frame() {
+      if (last_frame == step) return;
+      last_frame = step;
+      const auto tot = sim.hybrid_->totals();
+      history << t << "," << sim.particles_->n_real() << "," << sim.solid_->n_alive() << ","
+              << sim.hybrid_->log().size() << "," << tot.kinetic << "," << tot.internal << ","
+              << sim.hybrid_->interface_work() << "\n";
+      const fs::path dir(sim.scene_.output_dir);
+      io::write_atomically((dir / "history.csv").string(), history.str());
+      if (sim.hybrid_->log().size() != logged) {
+        io::write_atomically((dir / "conversions.csv").string(),
+                             conversion_table(sim.hybrid_->log()));
+        logged = sim.hybrid_->log().size();
+      }
+      if (!sim.scene_.write_frames) return;
+      writer.write(*sim.particles_, t, step);
+      std::ostringstream name;
+      name << "frames/mesh_" << std::setw(6) << std::setfill('0') << writer.frames() - 1 << ".vtu";
+      sim.solid_->write_vtu((dir / name.str()).string(), t, step);
+      writer.add_part(t, name.str(), 1);
+    }
+    void checkpoint() const {
+      const fs::path dir(sim.scene_.output_dir);
+      const std::string method = problems::to_string(sim.scene_.method);
+      io::write_checkpoint<dim>((dir / "checkpoint_particles.h5").string(),
+                                {sim.scene_.name, method, t, step, sim.particles_->snapshot()});
+      io::write_fem_checkpoint<dim>((dir / "checkpoint_mesh.h5").string(),
+                                    {sim.scene_.name, method, t, step, sim.solid_->snapshot()});
+    }
+    std::size_t count() const { return sim.particles_->n_real() + sim.solid_->n_alive(); }
+    void stopped(const std::string& why) {
+      frame(); // the last state, for inspection, and a checkpoint of it
+      checkpoint();
+      sim.fill_summary(step, t, wall(), pairs);
+      sim.summary_.status = "error: " + why;
+      io::write_summary(summary_path, sim.summary_);
+    }
+  } model{*this, t, step, pairs, last_frame, logged, history, writer, summary_path, wall};
+
+  model.frame();
+  step_to_end(scene_, model, t, step, progress);
+  model.frame();
+  model.checkpoint();
+  io::write_atomically((dir / "conversions.csv").string(), conversion_table(hybrid_->log()));
+  fill_summary(step, t, wall(), pairs);
+  io::write_summary(summary_path, summary_);
+}
+
+template class HybridSimulation<2>;
+template class HybridSimulation<3>;
+template problems::Observables measure_hybrid<2>(const problems::Scene&, const fem::Solid<2>&,
+                                                 const sph::ParticleSystem<2>&);
+template problems::Observables measure_hybrid<3>(const problems::Scene&, const fem::Solid<3>&,
+                                                 const sph::ParticleSystem<3>&);
+
+} // namespace app

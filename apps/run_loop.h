@@ -1,0 +1,80 @@
+/**
+ * @file apps/run_loop.h
+ * @brief The time loop every run shares: the parts' step vote, the time-step floor, one step,
+ *        the guards, frames and checkpoints at their intervals, and the error path (a last frame,
+ *        a checkpoint and the summary before the run stops with RunError).
+ */
+#pragma once
+
+#include "apps/simulation.h"
+#include "fem/solid.h"
+#include "io/progress.h"
+#include "problems/scene.h"
+#include "sph/particle_system.h"
+
+#include <algorithm>
+#include <sstream>
+#include <string>
+
+namespace app {
+
+/// A part's limit on the step: dt, why, and where ("particle 12", "element 3").
+struct StepLimit {
+  double dt;
+  std::string reason;
+  std::string where;
+};
+
+/**
+ * Step `model` from (t, step) to the scene's end time. The model provides
+ *   StepLimit limit();                       the stable step of the present state
+ *   void advance(double dt, double t, long step);  one step, ending at time t as step `step`
+ *   void check();                            throws sph::StateError / fem::ElementError on a bad state
+ *   void frame(); void checkpoint();         at their intervals (the model knows t and step)
+ *   std::size_t count();                     particles or elements, for the progress line
+ *   void stopped(const std::string& why);    the error path: last frame, checkpoint, summary
+ * and sees t and step advance through the references it was given.
+ */
+template <class Model>
+StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, long& step,
+                      io::Progress& progress) {
+  StepLimit limit{0, "start", ""};
+  double dt_first = 0;
+  try {
+    model.check();
+    while (t < scene.end_time * (1 - 1e-12) && step < scene.max_steps) {
+      limit = model.limit();
+      if (dt_first == 0) dt_first = limit.dt; // the first step of this run (also after a restart)
+      const double floor = std::max(scene.min_dt, scene.min_dt_fraction * dt_first);
+      if (!(limit.dt >= floor)) {
+        std::ostringstream msg;
+        msg << "the stable time step " << limit.dt << " s (" << limit.reason << " at "
+            << limit.where << ") fell below the floor " << floor << " s";
+        throw sph::StateError(msg.str(), -1);
+      }
+      const double dt = std::min(limit.dt, scene.end_time - t);
+      model.advance(dt, t + dt, step + 1);
+      t += dt;
+      ++step;
+      model.check();
+      if (scene.frame_interval > 0 && step % scene.frame_interval == 0) model.frame();
+      if (scene.checkpoint_interval > 0 && step % scene.checkpoint_interval == 0)
+        model.checkpoint();
+      progress.update(step, t, dt, limit.reason + " @" + limit.where, model.count());
+    }
+  } catch (const std::runtime_error& e) {
+    const bool state = dynamic_cast<const sph::StateError*>(&e) != nullptr ||
+                       dynamic_cast<const fem::ElementError*>(&e) != nullptr;
+    if (!state) throw;
+    progress.finish();
+    std::ostringstream msg;
+    msg << "step " << step + 1 << ", t = " << t << " s: " << e.what();
+    model.stopped(msg.str());
+    throw RunError(msg.str());
+  }
+  progress.update(step, t, limit.dt, limit.reason, model.count(), true);
+  progress.finish();
+  return limit;
+}
+
+} // namespace app

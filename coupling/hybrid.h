@@ -1,0 +1,125 @@
+/**
+ * @file coupling/hybrid.h
+ * @brief The hybrid FE–particle solid: a deal.II mesh that hands its distorted elements to the
+ *        particle solver, the interface forces between the two, and one step for both.
+ *
+ * Interface: the live mesh's nodes take part in the particles' sums as particles (De Vuyst,
+ * Vignjevic & Campbell 2005; Johnson's "nodes as particles"): node k has its lumped mass, and the
+ * density, pressure, sound speed and deviatoric stress of its live elements (averaged with their
+ * lumped masses at k), h = (h/dx) (m_k / rho_k)^(1/dim). A particle i near the mesh feels
+ * m_k (sigma_i / rho_i^2 + sigma_k / rho_k^2 - Pi_ik) grad W_ik, and node k the opposite force, so
+ * momentum is exact pair by pair; node k's side of the pair work (the SPH energy equation written
+ * for it) goes into its elements' internal energy, so the total energy is that of the two solids.
+ * Pairs of nodes are left to the mesh. Unlike a penalty contact this carries pressure, shear and
+ * tension across the interface with no stiffness to choose and no gap to open, and it reduces
+ * to the pure FE run while there are no particles.
+ *
+ * One step (kick–drift–kick for nodes and particles alike, dt the smaller of the two limits):
+ *   the interface's energy for the first half step; particles: first kick, drift; mesh: first
+ *   kick, walls, drift, element update; the nodes as interface points at the predicted end-of-step
+ *   state; particle rates and the interface reactions; mesh: accelerations with the reactions,
+ *   the interface's energy for the second half step, second kick; particles: second kick.
+ * After the step, elements that meet a criterion (or inverted) are converted (coupling/convert.h).
+ */
+#pragma once
+
+#include "coupling/convert.h"
+#include "fem/solid.h"
+#include "sph/particle_system.h"
+
+#include <string>
+#include <vector>
+
+namespace coupling {
+
+/// When an element converts; each criterion is off at 0. Inverted elements always convert.
+struct Criteria {
+  double plastic_strain = 0;  ///< the element's mean equivalent plastic strain above this
+  double jacobian_ratio = 0;  ///< min / max det J over its Gauss points below this
+  double time_step_ratio = 0; ///< its stable step over its initial one below this
+};
+
+struct HybridOptions {
+  Criteria criteria;
+  ConvertOptions convert; ///< h/dx, SPH or ASPH, particles per element
+};
+
+/// One conversion, for the log: the element, when and why, and what moved: "before" is what the
+/// mesh lost (its totals before minus after the removal), "after" what the new particles carry.
+struct ConversionEvent {
+  long element = 0;
+  double time = 0;
+  long step = 0;
+  std::string criterion;
+  int particles = 0;
+  double mass_before = 0, mass_after = 0;
+  std::array<double, 3> momentum_before{0, 0, 0}, momentum_after{0, 0, 0};
+  double momentum_scale = 0; ///< sum of m |v| over the new particles
+  double energy_before = 0, energy_after = 0; ///< kinetic + internal [J]
+};
+
+/// A part's limit on the step, why, and which element or particle.
+struct HybridVote {
+  double dt;
+  std::string reason;
+  std::string where; ///< "element N" or "particle N"
+};
+
+template <int dim>
+struct HybridTotals {
+  double mass = 0, kinetic = 0, internal = 0;
+  Eigen::Matrix<double, dim, 1> momentum = Eigen::Matrix<double, dim, 1>::Zero();
+  double momentum_scale = 0;
+  double total() const { return kinetic + internal; }
+};
+
+template <int dim>
+class Hybrid {
+ public:
+  /// Both parts are set up (the mesh with FemOptions::keep_failed, the particles possibly
+  /// empty); neither is initialised yet.
+  Hybrid(fem::Solid<dim>& solid, sph::ParticleSystem<dim>& particles, HybridOptions options);
+
+  /// Rates and forces of the initial state, then the conversions it calls for (at t = 0).
+  void initialise();
+  HybridVote stable_time_step() const;
+  /// One step for both parts, then the conversions at the new state (time t, step index step).
+  void advance(double dt, double t_end, long step);
+  /// Convert every live element that meets a criterion now; returns how many converted.
+  std::size_t convert(double t, long step);
+  /// Convert these elements now, whatever their state (e.g. a whole block at t = 0).
+  void convert_elements(const std::vector<std::size_t>& cells, double t, long step,
+                        const std::string& criterion);
+
+  HybridTotals<dim> totals() const;
+  const std::vector<ConversionEvent>& log() const { return log_; }
+  /// Work the particles did on the mesh nodes [J], and the energy the interface moved into the
+  /// elements [J], since the start.
+  double interface_work() const { return work_; }
+  double interface_heat() const { return heat_; }
+  std::size_t interface_points() const { return iface_nodes_.size(); }
+
+ private:
+  /// The nodes with mass as interface points, at velocity v + dt_predict a (the predicted
+  /// end-of-step velocity inside a step; 0 between steps).
+  void update_interface(double dt_predict);
+  /// The interface reactions as nodal forces on the mesh.
+  void apply_reactions();
+  /// Half a step's interface energy into the elements.
+  void deposit(double hdt);
+  /// Why element c should convert now ("" if it should not).
+  std::string criterion(std::size_t c, const std::vector<char>& failed) const;
+  /// Convert cells[n] for reason why[n], log each, hand the particles over.
+  void convert_now(const std::vector<std::size_t>& cells, const std::vector<std::string>& why,
+                   double t, long step);
+
+  fem::Solid<dim>& solid_;
+  sph::ParticleSystem<dim>& particles_;
+  HybridOptions opt_;
+  std::vector<int> iface_nodes_;   ///< the node of each interface point
+  std::vector<double> power_;      ///< per node: the interface power of the last evaluation [W]
+  std::vector<ConversionEvent> log_;
+  double work_ = 0, heat_ = 0;
+};
+
+} // namespace coupling

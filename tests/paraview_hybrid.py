@@ -1,0 +1,66 @@
+"""@file tests/paraview_hybrid.py
+@brief Opens a hybrid run's .pvd (per frame: the particles as part 0, the live FE mesh as part 1)
+in ParaView (pvbatch), checks both parts are there on the last frame with finite arrays, and renders
+the mesh (edges, coloured by plastic strain) with the converted particles as points on top.
+
+usage: xvfb-run -a pvbatch tests/paraview_hybrid.py RUN.pvd OUT.png
+"""
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from pv_common import check_finite, dark_colour_bar, open_last_frame, white_view  # noqa: E402
+from paraview import servermanager  # noqa: E402
+from paraview.simple import (ColorBy, ExtractBlock, GetColorTransferFunction, MergeBlocks, Render,  # noqa: E402
+                             ResetCamera, SaveScreenshot, Show)
+
+pvd, png = sys.argv[1], sys.argv[2]
+reader, data, last = open_last_frame(pvd)
+if data.GetNumberOfBlocks() < 2:
+    sys.exit("the last frame has %d part(s), not particles and mesh" % data.GetNumberOfBlocks())
+parts = []
+for b in range(2):
+    block = ExtractBlock(Input=reader)
+    try:
+        block.Selectors = ["/Root/Block%d" % b]  # ParaView >= 5.10
+    except AttributeError:
+        block.BlockIndices = [b + 1]
+    merged = MergeBlocks(Input=block)
+    parts.append((merged, servermanager.Fetch(merged)))
+particles, mesh = parts[0][1], parts[1][1]
+if particles.GetNumberOfPoints() == 0 or mesh.GetNumberOfCells() == 0:
+    sys.exit("empty part: %d particles, %d elements" % (particles.GetNumberOfPoints(), mesh.GetNumberOfCells()))
+check_finite(particles, ["density_kg_per_m3", "pressure_Pa", "velocity_m_per_s", "origin_element",
+                         "converted_at_s"])
+check_finite(mesh, ["velocity_m_per_s", "plastic_strain", "pressure_Pa", "jacobian_ratio"])
+origin = particles.GetPointData().GetArray("origin_element").GetRange()
+print("frames %d, last t = %.3e s: %d particles (from elements %d..%d), %d elements"
+      % (len(reader.TimestepValues), last, particles.GetNumberOfPoints(), origin[0], origin[1],
+         mesh.GetNumberOfCells()))
+
+view = white_view(900, 900)
+eps_hi = max(mesh.GetPointData().GetArray("plastic_strain").GetRange()[1],
+             particles.GetPointData().GetArray("plastic_strain").GetRange()[1], 1e-6)
+shown = Show(parts[1][0], view)
+shown.SetRepresentationType("Surface With Edges")
+ColorBy(shown, ("POINTS", "plastic_strain"))
+dots = Show(parts[0][0], view)
+dots.SetRepresentationType("Points")
+dots.PointSize = 4
+dots.RenderPointsAsSpheres = 1
+ColorBy(dots, ("POINTS", "plastic_strain"))
+lut = GetColorTransferFunction("plastic_strain")
+lut.ApplyPreset("Viridis (matplotlib)", True)
+lut.AutomaticRescaleRangeMode = "Never"
+lut.RescaleTransferFunction(0.0, eps_hi)
+shown.SetScalarBarVisibility(view, True)
+dark_colour_bar(lut, view, "plastic strain")
+bounds = mesh.GetBounds()
+centre = [0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.0]
+view.CameraFocalPoint = centre
+view.CameraPosition = [centre[0], centre[1], 0.08]
+view.CameraViewUp = [0, 1, 0]
+ResetCamera(view)
+Render(view)
+SaveScreenshot(png, view, ImageResolution=[900, 900])
+print("wrote " + png)

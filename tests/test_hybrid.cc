@@ -1,0 +1,149 @@
+/**
+ * @file tests/test_hybrid.cc
+ * @brief The hybrid step (coupling/hybrid.h): with no particles it is the pure FE step, bit for
+ *        bit; a mesh striking particles conserves momentum to round-off through the interface,
+ *        with the energy accounted; elements that meet a criterion convert and are logged.
+ */
+#include "coupling/hybrid.h"
+#include "materials/eos.h"
+#include "materials/strength.h"
+
+#include <deal.II/grid/grid_generator.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace {
+
+materials::Material iron() {
+  materials::Material m;
+  m.name = "armco_iron";
+  m.density = 7850;
+  m.eos = std::make_shared<materials::MieGruneisen>(7850, 3630, 1.8, 1.81);
+  m.strength = std::make_shared<materials::ElasticPerfectlyPlastic>(80e9, 0.6e9);
+  return m;
+}
+
+/// A 10 x 30 mesh of the Taylor plate at 200 m/s onto a wall at y = 0.
+void taylor_mesh(fem::Solid<2>& solid) {
+  dealii::GridGenerator::subdivided_hyper_rectangle(solid.triangulation(), {10u, 30u},
+                                                    dealii::Point<2>(-0.0038, 0),
+                                                    dealii::Point<2>(0.0038, 0.02546));
+  solid.setup({{0, Eigen::Vector2d(0, -200), 0.0}});
+}
+
+/// A lattice of particles of iron at rest: nx x ny in the box [x0, x0 + lx] x [y0, y0 + ly].
+sph::Particles<2> lattice(double x0, double y0, double lx, double ly, int nx, int ny) {
+  sph::Particles<2> p;
+  const double dx = lx / nx, dy = ly / ny;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const std::size_t k = p.size();
+      p.resize(k + 1);
+      p.x[k] = Eigen::Vector2d(x0 + (i + 0.5) * dx, y0 + (j + 0.5) * dy);
+      p.v[k].setZero();
+      p.rho[k] = 7850;
+      p.m[k] = 7850 * dx * dy;
+      p.h[k] = 1.2 * dx;
+      p.e[k] = 0;
+    }
+  p.n_real = p.size();
+  return p;
+}
+
+} // namespace
+
+TEST(Hybrid, WithoutParticlesItIsThePureFeStep) {
+  const std::vector<fem::Wall<2>> wall{{Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 1)}};
+  fem::FemOptions keep;
+  keep.keep_failed = true;
+  fem::Solid<2> alone({iron()}, {}, wall), meshed({iron()}, keep, wall);
+  taylor_mesh(alone);
+  taylor_mesh(meshed);
+  sph::ParticleSystem<2> none({iron()}, {}, {}, {});
+  coupling::Hybrid<2> hybrid(meshed, none, {}); // every criterion off
+  alone.initialise();
+  hybrid.initialise();
+  double t = 0;
+  for (long step = 1; step <= 400; ++step) {
+    const double dt = alone.stable_time_step().dt;
+    ASSERT_EQ(dt, hybrid.stable_time_step().dt);
+    alone.advance(dt);
+    t += dt;
+    hybrid.advance(dt, t, step);
+  }
+  EXPECT_TRUE(hybrid.log().empty());
+  for (std::size_t k = 0; k < alone.n_nodes(); ++k) {
+    ASSERT_EQ(alone.positions()[k], meshed.positions()[k]) << "node " << k;
+    ASSERT_EQ(alone.velocities()[k], meshed.velocities()[k]) << "node " << k;
+  }
+  EXPECT_EQ(alone.totals().internal, meshed.totals().internal);
+}
+
+TEST(Hybrid, MeshStrikingParticlesConservesMomentumAndEnergy) {
+  // a meshed block at 100 m/s along x into a particle block at rest, no walls: the interface
+  // forces are the only coupling, and they are equal and opposite pair by pair
+  fem::Solid<2> solid({iron()}, {}, {});
+  dealii::GridGenerator::subdivided_hyper_rectangle(solid.triangulation(), {8u, 8u},
+                                                    dealii::Point<2>(-4e-3, 0),
+                                                    dealii::Point<2>(0, 4e-3));
+  solid.setup({{0, Eigen::Vector2d(100, 0), 0.0}});
+  sph::ParticleSystem<2> particles({iron()}, {}, {},
+                                   lattice(0.5e-3 * 0.5, 0, 4e-3, 4e-3, 16, 16));
+  coupling::HybridOptions opt;
+  opt.convert.asph = false;
+  coupling::Hybrid<2> hybrid(solid, particles, opt);
+  hybrid.initialise();
+  const auto start = hybrid.totals();
+  const double scale = start.momentum_scale;
+  double t = 0;
+  for (long step = 1; step <= 600; ++step) {
+    const double dt = hybrid.stable_time_step().dt;
+    t += dt;
+    hybrid.advance(dt, t, step);
+  }
+  const auto end = hybrid.totals();
+  const auto moved = particles.totals();
+  std::printf("particle momentum %.4e of %.4e, interface work %.3e J, heat %.3e J, energy %.3e\n",
+              moved.momentum[0], start.momentum[0], hybrid.interface_work(),
+              hybrid.interface_heat(), std::abs(end.total() - start.total()) / start.total());
+  EXPECT_GT(moved.momentum[0], 0.1 * start.momentum[0]); // the impact went through the interface
+  EXPECT_LT((end.momentum - start.momentum).norm(), 1e-12 * scale);
+  EXPECT_NEAR(end.mass, start.mass, 1e-14 * start.mass);
+  // measured 4.1e-6; without the interface heat in the elements it would be ~13 %
+  EXPECT_LT(std::abs(end.total() - start.total()), 1e-4 * start.total());
+}
+
+TEST(Hybrid, ElementsPastTheirLimitConvertAndAreLogged) {
+  fem::FemOptions keep;
+  keep.keep_failed = true;
+  fem::Solid<2> solid({iron()}, keep, {{Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 1)}});
+  taylor_mesh(solid);
+  sph::ParticleSystem<2> particles({iron()}, {}, {{Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 1)}},
+                                   {});
+  coupling::HybridOptions opt;
+  opt.criteria.plastic_strain = 0.3;
+  opt.convert.asph = false;
+  coupling::Hybrid<2> hybrid(solid, particles, opt);
+  hybrid.initialise();
+  const double mass = hybrid.totals().mass;
+  double t = 0;
+  for (long step = 1; t < 20e-6; ++step) {
+    const double dt = hybrid.stable_time_step().dt;
+    t += dt;
+    hybrid.advance(dt, t, step);
+  }
+  ASSERT_FALSE(hybrid.log().empty());
+  EXPECT_EQ(particles.n_real(), 4 * hybrid.log().size());
+  EXPECT_EQ(solid.n_alive() + hybrid.log().size(), solid.n_cells());
+  for (const auto& ev : hybrid.log()) {
+    EXPECT_EQ(ev.criterion, "plastic strain");
+    EXPECT_NEAR(ev.mass_after, ev.mass_before, 1e-12 * ev.mass_before);
+    EXPECT_NEAR(ev.energy_after, ev.energy_before, 1e-12 * ev.energy_before);
+    EXPECT_GT(ev.element, -1);
+  }
+  // the converted particles sit where the impact face was, and everything is still there
+  for (std::size_t i = 0; i < particles.n_real(); ++i) EXPECT_LT(particles.particles().x[i][1], 0.01);
+  EXPECT_NEAR(hybrid.totals().mass, mass, 1e-12 * mass);
+}
