@@ -7,7 +7,7 @@ target_link_libraries(unit_tests PRIVATE problems sph materials GTest::gtest_mai
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # tests of the scene reader and of the run loop: these link io/ (deal.II) through the simulation
-add_executable(io_tests test_io.cc test_fuzz.cc test_fem_scenes.cc)
+add_executable(io_tests test_io.cc test_fuzz.cc test_fem_scenes.cc test_hybrid_scenes.cc)
 target_link_libraries(io_tests PRIVATE simulation GTest::gtest_main)
 target_compile_definitions(io_tests PRIVATE IMPACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(io_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
