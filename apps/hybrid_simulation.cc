@@ -43,6 +43,7 @@ HybridSimulation<dim>::HybridSimulation(const problems::Scene& scene, std::strin
   opt.criteria = {scene_.coupling.plastic_strain, scene_.coupling.jacobian_ratio,
                   scene_.coupling.time_step_ratio};
   opt.convert = {scene_.smoothing_factor, scene_.coupling.asph, scene_.coupling.per_element, 0.0};
+  opt.cfl = scene_.sph.cfl;
   hybrid_ = std::make_unique<coupling::Hybrid<dim>>(*solid_, *particles_, opt);
 }
 

@@ -4,8 +4,11 @@
  */
 #include "coupling/hybrid.h"
 
+#include "sph/kernel.h"
+
 #include <cmath>
 #include <limits>
+#include <unordered_map>
 
 namespace coupling {
 
@@ -13,6 +16,71 @@ template <int dim>
 Hybrid<dim>::Hybrid(fem::Solid<dim>& solid, sph::ParticleSystem<dim>& particles,
                     HybridOptions options)
     : solid_(solid), particles_(particles), opt_(options) {}
+
+template <int dim>
+double Hybrid<dim>::node_h(std::size_t k) const {
+  return opt_.convert.h_over_dx *
+         std::pow(solid_.nodal_masses()[k] / solid_.node_state(k).rho, 1.0 / dim);
+}
+
+template <int dim>
+void Hybrid<dim>::select_nodes() {
+  const auto& m = solid_.nodal_masses();
+  const auto& x = solid_.positions();
+  const auto& px = particles_.particles().x;
+  const std::size_t n = particles_.n_real();
+  double h_node = 0;
+  for (std::size_t k = 0; k < solid_.n_nodes(); ++k)
+    if (m[k] > 0) h_node = std::max(h_node, node_h(k));
+  support_sel_ = std::max(particles_.largest_support(), sph::CubicSpline<dim>::support * h_node);
+  margin_ = 0.5 * support_sel_;
+  const double cell = support_sel_ + margin_;
+  // the particles in cells of that size; a node is near if a particle is in its 3^dim cells
+  auto key = [&](const Eigen::Matrix<double, dim, 1>& p, const std::array<int, 3>& shift) {
+    long long k = 0;
+    for (int d = 0; d < dim; ++d)
+      k = k * 2000003 + (long long)(std::floor(p[d] / cell)) + shift[std::size_t(d)];
+    return k;
+  };
+  std::unordered_map<long long, std::vector<int>> grid;
+  for (std::size_t i = 0; i < n; ++i)
+    grid[key(px[i], {0, 0, 0})].push_back(int(i));
+  near_nodes_.clear();
+  for (std::size_t k = 0; k < solid_.n_nodes(); ++k) {
+    if (!(m[k] > 0)) continue;
+    bool near = false;
+    std::array<int, 3> s{0, 0, 0};
+    const int span = dim == 2 ? 9 : 27;
+    for (int c = 0; c < span && !near; ++c) {
+      s = {c % 3 - 1, (c / 3) % 3 - 1, dim == 3 ? c / 9 - 1 : 0};
+      const auto it = grid.find(key(x[k], s));
+      if (it == grid.end()) continue;
+      for (const int i : it->second)
+        if ((px[std::size_t(i)] - x[k]).norm() < cell) {
+          near = true;
+          break;
+        }
+    }
+    if (near) near_nodes_.push_back(int(k));
+  }
+  node_x_sel_ = x;
+  particle_x_sel_.assign(px.begin(), px.begin() + long(n));
+}
+
+template <int dim>
+bool Hybrid<dim>::selection_valid() const {
+  const std::size_t n = particles_.n_real();
+  if (particle_x_sel_.size() != n || node_x_sel_.size() != solid_.n_nodes()) return false;
+  double d_node = 0, d_particle = 0;
+  const auto& x = solid_.positions();
+  for (std::size_t k = 0; k < x.size(); ++k)
+    d_node = std::max(d_node, (x[k] - node_x_sel_[k]).squaredNorm());
+  const auto& px = particles_.particles().x;
+  for (std::size_t i = 0; i < n; ++i)
+    d_particle = std::max(d_particle, (px[i] - particle_x_sel_[i]).squaredNorm());
+  const double growth = std::max(particles_.largest_support(), node_support_) - support_sel_;
+  return std::sqrt(d_node) + std::sqrt(d_particle) + std::max(growth, 0.0) < margin_;
+}
 
 template <int dim>
 void Hybrid<dim>::update_interface(double dt_predict) {
@@ -23,10 +91,12 @@ void Hybrid<dim>::update_interface(double dt_predict) {
     particles_.set_interface(points);
     return;
   }
+  if (!selection_valid()) select_nodes();
   const auto& m = solid_.nodal_masses();
-  for (std::size_t k = 0; k < solid_.n_nodes(); ++k)
-    if (m[k] > 0) iface_nodes_.push_back(int(k));
+  for (const int k : near_nodes_)
+    if (m[std::size_t(k)] > 0) iface_nodes_.push_back(k);
   points.resize(iface_nodes_.size());
+  double support = 0;
   for (std::size_t j = 0; j < iface_nodes_.size(); ++j) {
     const std::size_t k = std::size_t(iface_nodes_[j]);
     const auto st = solid_.node_state(k);
@@ -40,7 +110,10 @@ void Hybrid<dim>::update_interface(double dt_predict) {
     points.material[j] = st.material;
     points.origin[j] = int(k);
     points.h[j] = opt_.convert.h_over_dx * std::pow(m[k] / st.rho, 1.0 / dim);
+    support = std::max(support, sph::CubicSpline<dim>::support * points.h[j]);
   }
+  node_h_ = points.h;
+  node_support_ = support;
   particles_.set_interface(points);
 }
 
@@ -90,6 +163,15 @@ HybridVote Hybrid<dim>::stable_time_step() const {
   if (particles_.n_real() > 0) {
     const auto pv = particles_.stable_time_step();
     if (pv.dt < vote.dt) vote = {pv.dt, pv.reason, "particle " + std::to_string(pv.index)};
+  }
+  // an interface node moves like a particle: the particles' acceleration limit, sqrt(h / |a|)
+  const auto& f = particles_.interface_forces();
+  for (std::size_t j = 0; j < iface_nodes_.size() && j < f.size(); ++j) {
+    const std::size_t k = std::size_t(iface_nodes_[j]);
+    const double a = solid_.accelerations()[k].norm();
+    if (!(a > 0)) continue;
+    const double dt = opt_.cfl * std::sqrt(node_h_[j] / a);
+    if (dt < vote.dt) vote = {dt, "interface acceleration", "node " + std::to_string(k)};
   }
   return vote;
 }
@@ -166,21 +248,24 @@ void Hybrid<dim>::convert_now(const std::vector<std::size_t>& cells,
   if (cells.empty()) return;
   sph::Particles<dim> born;
   for (std::size_t n = 0; n < cells.size(); ++n) {
-    const auto before = solid_.totals();
+    // what the mesh loses, from the element's own shares at its nodes
+    const std::size_t c = cells[n];
+    const double mass = solid_.cell_mass(c);
+    const double energy = solid_.kinetic_share(c) + mass * solid_.internal_energy(c);
+    const auto momentum = solid_.momentum_share(c);
     ConvertOptions co = opt_.convert;
     co.time = t;
-    const auto p = convert_element(solid_, cells[n], co);
-    const auto after = solid_.totals();
+    const auto p = convert_element(solid_, c, co);
     ConversionEvent ev;
     ev.element = long(cells[n]);
     ev.time = t;
     ev.step = step;
     ev.criterion = why[n];
     ev.particles = int(p.size());
-    ev.mass_before = before.mass - after.mass;
-    ev.energy_before = before.total() - after.total();
+    ev.mass_before = mass;
+    ev.energy_before = energy;
     for (int d = 0; d < dim; ++d)
-      ev.momentum_before[std::size_t(d)] = before.momentum[d] - after.momentum[d];
+      ev.momentum_before[std::size_t(d)] = momentum[d];
     for (std::size_t i = 0; i < p.size(); ++i) {
       ev.mass_after += p.m[i];
       ev.energy_after += p.m[i] * (0.5 * p.v[i].squaredNorm() + p.e[i]);

@@ -42,10 +42,12 @@ struct Criteria {
 struct HybridOptions {
   Criteria criteria;
   ConvertOptions convert; ///< h/dx, SPH or ASPH, particles per element
+  double cfl = 0.3;       ///< Courant number of the interface nodes' acceleration limit
 };
 
 /// One conversion, for the log: the element, when and why, and what moved: "before" is what the
-/// mesh lost (its totals before minus after the removal), "after" what the new particles carry.
+/// element had on the mesh (its mass, its lumped shares of the nodes' momentum and kinetic energy,
+/// its internal energy), "after" what the new particles carry.
 struct ConversionEvent {
   long element = 0;
   double time = 0;
@@ -100,9 +102,18 @@ class Hybrid {
   std::size_t interface_points() const { return iface_nodes_.size(); }
 
  private:
-  /// The nodes with mass as interface points, at velocity v + dt_predict a (the predicted
+  /// The nodes near particles as interface points, at velocity v + dt_predict a (the predicted
   /// end-of-step velocity inside a step; 0 between steps).
   void update_interface(double dt_predict);
+  /// Choose the live nodes that can come within a kernel support of a particle before the next
+  /// choice: those within the largest support (of particles and nodes) plus a margin of half that.
+  void select_nodes();
+  /// True while no node outside the choice can have closed the margin: the largest displacement
+  /// of a node plus that of a particle plus the growth of the largest support (the nodes' as of
+  /// the last evaluation) stays below it.
+  bool selection_valid() const;
+  /// Node k's smoothing length as an interface point.
+  double node_h(std::size_t k) const;
   /// The interface reactions as nodal forces on the mesh.
   void apply_reactions();
   /// Half a step's interface energy into the elements.
@@ -117,6 +128,12 @@ class Hybrid {
   sph::ParticleSystem<dim>& particles_;
   HybridOptions opt_;
   std::vector<int> iface_nodes_;   ///< the node of each interface point
+  std::vector<int> near_nodes_;    ///< the nodes chosen by select_nodes()
+  std::vector<fem::Vec<dim>> node_x_sel_;     ///< all nodes at the choice
+  std::vector<sph::Vec<dim>> particle_x_sel_; ///< the particles at the choice
+  double support_sel_ = 0, margin_ = 0;
+  double node_support_ = 0; ///< the largest support of an interface point at the last evaluation
+  std::vector<double> node_h_; ///< h of each interface point at the last evaluation
   std::vector<double> power_;      ///< per node: the interface power of the last evaluation [W]
   std::vector<ConversionEvent> log_;
   double work_ = 0, heat_ = 0;

@@ -236,7 +236,7 @@ void Solid<dim>::compute_forces(double dt) {
         const Mat3 s_old = h.s;
         h.s = materials::jaumann_increment(h.s, L3, G, dt);
         if (mat.temperature_from_energy) h.T = mat.temperature_of_energy(e_[c]);
-        const double y = mat.strength->yield_stress({h.eps_p, materials::equivalent_rate(D), h.T});
+        const double y = mat.flow_stress({h.eps_p, materials::equivalent_rate(D), h.T}, rho);
         const double d_eps = materials::radial_return(h.s, y, G);
         if (d_eps > 0) {
           h.eps_p += d_eps;
@@ -499,6 +499,14 @@ auto Solid<dim>::node_state(std::size_t k) const -> NodeState {
     out.s /= weight;
   }
   return out;
+}
+
+template <int dim>
+Vec<dim> Solid<dim>::momentum_share(std::size_t c) const {
+  Vec<dim> p = Vec<dim>::Zero();
+  for (int a = 0; a < nodes_per_cell; ++a)
+    p += node_mass_share_[c][a] * v_[cell_nodes_[c][a]];
+  return p;
 }
 
 template <int dim>

@@ -187,6 +187,8 @@ class Solid {
   std::array<GaussPoint, qpoints_per_cell> gauss_points(std::size_t c) const;
   /// Element c's share of the nodes' kinetic energy (in the form totals() counts).
   double kinetic_share(std::size_t c) const;
+  /// Element c's share of the nodes' momentum (its lumped masses there times their velocities).
+  Vec<dim> momentum_share(std::size_t c) const;
   /// What node k's live elements carry, averaged with their lumped masses at the node: the state
   /// a node shows as a particle at the coupling interface.
   struct NodeState {

@@ -95,6 +95,8 @@ void declare_material(ParameterHandler& ph) {
   ph.declare_entry("Temperature", "plastic_work", Patterns::Selection("plastic_work|internal_energy"),
                    "plastic_work: T = T0 + sum chi Y d_eps_p / (rho c_p); internal_energy: T = T0 + e / c_p");
   ph.declare_entry("Initial temperature", "294", Patterns::Double(0), "[K]");
+  ph.declare_entry("Failure density ratio", "0", Patterns::Double(0, 1),
+                   "below this rho/rho0 the material is fragmented: no deviatoric stress (0: never)");
 }
 
 void declare_body(ParameterHandler& ph) {
@@ -358,6 +360,7 @@ public:
     m.taylor_quinney = ph_.get_double("Taylor-Quinney coefficient");
     m.temperature_from_energy = ph_.get("Temperature") == "internal_energy";
     m.initial_temperature = ph_.get_double("Initial temperature");
+    m.failure_density_ratio = ph_.get_double("Failure density ratio");
     ph_.leave_subsection();
     return m;
   }

@@ -23,6 +23,14 @@ struct Material {
   /// Temperature from the specific internal energy, T = T0 + e / c_p (all the stress power heats),
   /// instead of from the plastic work alone, T = T0 + sum chi Y d_eps_p / (rho c_p).
   bool temperature_from_energy = false;
+  /// Below this rho / rho0 the material is fragmented (spalled or vapour): it carries no
+  /// deviatoric stress. 0: never.
+  double failure_density_ratio = 0.0;
+
+  /// The flow stress at density rho: the strength model's, or 0 once fragmented.
+  double flow_stress(const FlowState& state, double rho) const {
+    return rho < failure_density_ratio * density ? 0.0 : strength->yield_stress(state);
+  }
 
   /// The temperature of a point with specific internal energy e, if temperature_from_energy.
   double temperature_of_energy(double e) const {

@@ -147,6 +147,13 @@ double ParticleSystem<dim>::reach_length(std::size_t i) const {
 }
 
 template <int dim>
+double ParticleSystem<dim>::largest_support() const {
+  double r = 0;
+  for (std::size_t i = 0; i < p_.n_real; ++i) r = std::max(r, reach_length(i));
+  return CubicSpline<dim>::support * r;
+}
+
+template <int dim>
 void ParticleSystem<dim>::update_inverse_tensors() {
   const long n = long(p_.size());
   G_.resize(std::size_t(n));
@@ -609,7 +616,7 @@ void ParticleSystem<dim>::return_to_yield(std::size_t i, bool record) {
   const auto& mat = materials_[p_.material[i]];
   if (!mat.has_strength()) return;
   if (record && mat.temperature_from_energy) p_.T[i] = mat.temperature_of_energy(p_.e[i]);
-  const double y = mat.strength->yield_stress({p_.eps_p[i], r_.eq_rate[i], p_.T[i]});
+  const double y = mat.flow_stress({p_.eps_p[i], r_.eq_rate[i], p_.T[i]}, p_.rho[i]);
   const double d_eps = materials::radial_return(p_.s[i], y, mat.strength->shear_modulus());
   if (record && d_eps > 0) {
     p_.eps_p[i] += d_eps;

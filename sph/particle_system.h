@@ -172,6 +172,8 @@ public:
   const std::vector<materials::Material>& materials() const { return materials_; }
   /// The smoothing length that sets particle i's time step (ASPH: the smallest axis of H).
   double step_length(std::size_t i) const { return opt_.asph ? h_lo_[i] : p_.h[i]; }
+  /// The largest kernel support of a real particle (ASPH: along the largest axis of H) [m].
+  double largest_support() const;
   std::size_t n_real() const { return p_.n_real; }
   std::size_t n_ghost() const { return p_.size() - p_.n_real; }
   /// Pair interactions (ordered pairs inside the kernel support) of the last evaluation.

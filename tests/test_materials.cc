@@ -254,3 +254,14 @@ TEST(Tillotson, NegativeEnergyFollowsTheColdCurve) {
   // the compressed cold curve is A mu + B mu^2
   EXPECT_NEAR(eos.evaluate(2700 * 1.15, -6.7e6).p, 75.2e9 * 0.15 + 65.0e9 * 0.0225, 1e-3);
 }
+
+TEST(Material, FragmentedBelowTheFailureDensityCarriesNoDeviatoricStress) {
+  materials::Material m;
+  m.density = 2700;
+  m.strength = std::make_shared<materials::ElasticPerfectlyPlastic>(27.6e9, 0.3e9);
+  const materials::FlowState st{0.1, 1e3, 300};
+  EXPECT_EQ(m.flow_stress(st, 100), 0.3e9); // off by default
+  m.failure_density_ratio = 0.5;
+  EXPECT_EQ(m.flow_stress(st, 1351), 0.3e9);
+  EXPECT_EQ(m.flow_stress(st, 1349), 0.0);
+}

@@ -83,8 +83,9 @@ TEST(TaylorPlate, HybridShapeWithinTheIssueBounds) {
   EXPECT_LT(k["conversion_energy_rel"].get<double>(), 1e-12);
 }
 
-TEST(PlatePenetration, SphCraterAndDebrisWithinTable3) {
-  const auto s = summary("plate_penetration_sph");
+/// A penetration run reached 20 us with the crater and the debris cloud inside Table 3's ranges,
+/// the projectile through and slowed, momentum to round-off and energy within 1e-3.
+static void expect_penetration(const nlohmann::json& s) {
   EXPECT_EQ(s["status"], "completed");
   EXPECT_NEAR(s["run"]["end_time_s"].get<double>(), 2e-5, 1e-12);
   const auto& o = s["observables"];
@@ -99,7 +100,25 @@ TEST(PlatePenetration, SphCraterAndDebrisWithinTable3) {
   // the projectile went through and slowed down
   EXPECT_GT(o["projectile_residual_velocity_m_per_s"].get<double>(), 1000.0);
   EXPECT_LT(o["projectile_residual_velocity_m_per_s"].get<double>(), 6180.0);
-  // no walls: momentum to round-off over 3300 steps; energy: measured 9e-5, bound 1e-3
+  // no walls: momentum to round-off; energy: SPH measured 9e-5, hybrid 2.7e-4; bound 1e-3
   EXPECT_LT(s["conservation"]["momentum_rel"].get<double>(), 1e-12);
   EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), 1e-3);
+}
+
+TEST(PlatePenetration, SphCraterAndDebrisWithinTable3) {
+  expect_penetration(summary("plate_penetration_sph"));
+}
+
+TEST(PlatePenetration, HybridCraterAndDebrisWithinTable3) {
+  // the plate a mesh converting into SPH particles around the crater, the projectile particles
+  const auto s = summary("plate_penetration_hybrid");
+  expect_penetration(s);
+  const auto& k = s["coupling"];
+  std::printf("%ld conversions, %ld elements left\n", k["conversions"].get<long>(),
+              k["elements_alive"].get<long>());
+  EXPECT_GT(k["conversions"].get<long>(), 0);
+  EXPECT_GT(k["elements_alive"].get<long>(), 0); // the plate away from the crater stays a mesh
+  EXPECT_LT(k["conversion_mass_rel"].get<double>(), 1e-12);
+  EXPECT_LT(k["conversion_momentum_rel"].get<double>(), 1e-12);
+  EXPECT_LT(k["conversion_energy_rel"].get<double>(), 1e-12);
 }
