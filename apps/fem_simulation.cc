@@ -4,6 +4,7 @@
  */
 #include "apps/fem_simulation.h"
 
+#include "apps/run_loop.h"
 #include "apps/simulation.h"
 #include "io/checkpoint.h"
 #include "io/output.h"
@@ -17,6 +18,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -151,13 +153,7 @@ void FemSimulation<dim>::fill_summary(long steps, double t, double wall_s) {
   summary_.nodes = solid_->n_nodes();
   summary_.element_updates_per_s =
       wall_s > 0 ? double(steps) * double(solid_->n_cells()) / wall_s : 0.0;
-  summary_.mass_rel = std::abs(now.mass - initial_.mass) / initial_.mass;
-  // the walls take momentum; relative to sum m |v| as for the particles
-  summary_.momentum_rel = initial_.momentum_scale > 0
-                              ? (now.momentum - initial_.momentum).norm() / initial_.momentum_scale
-                              : 0.0;
-  const double e0 = std::abs(initial_.total());
-  summary_.energy_rel = e0 > 0 ? std::abs(now.total() - initial_.total()) / e0 : 0.0;
+  fill_conservation(summary_, initial_, now); // (the walls take momentum)
   summary_.observables = measure_fem<dim>(scene_, *solid_);
 }
 
@@ -227,43 +223,30 @@ void FemSimulation<dim>::run() {
   }
   initial_ = solid_->totals(); // conservation is measured from the start of this run
   frame();
-  fem::StepVote vote{0, "start", -1};
-  double dt_first = 0;
-  try {
-    solid_->check_finite();
-    while (t < scene_.end_time * (1 - 1e-12) && step < scene_.max_steps) {
-      vote = solid_->stable_time_step();
-      if (dt_first == 0) dt_first = vote.dt;
-      const double floor = std::max(scene_.min_dt, scene_.min_dt_fraction * dt_first);
-      if (!(vote.dt >= floor)) {
-        std::ostringstream msg;
-        msg << "the stable time step " << vote.dt << " s (" << vote.reason << " at element "
-            << vote.index << ") fell below the floor " << floor << " s";
-        throw fem::ElementError(msg.str(), vote.index);
-      }
-      const double dt = std::min(vote.dt, scene_.end_time - t);
-      solid_->advance(dt);
-      t += dt;
-      ++step;
-      solid_->check_finite();
-      if (scene_.frame_interval > 0 && step % scene_.frame_interval == 0) frame();
-      if (scene_.checkpoint_interval > 0 && step % scene_.checkpoint_interval == 0) checkpoint();
-      progress.update(step, t, dt, vote.reason + " @" + std::to_string(vote.index),
-                      solid_->n_cells());
+  struct Loop {
+    FemSimulation& sim;
+    std::function<void()> write_frame, write_checkpoint;
+    std::function<void(const std::string&)> write_error;
+    StepLimit limit() const {
+      const auto v = sim.solid_->stable_time_step();
+      return {v.dt, v.reason, "element " + std::to_string(v.index)};
     }
-  } catch (const fem::ElementError& e) {
-    progress.finish();
-    std::ostringstream msg;
-    msg << "step " << step + 1 << ", t = " << t << " s: " << e.what();
-    frame(); // the last state, for inspection, and a checkpoint of it
-    checkpoint();
-    fill_summary(step, t, wall());
-    summary_.status = "error: " + msg.str();
-    io::write_summary(summary_path, summary_);
-    throw RunError(msg.str());
-  }
-  progress.update(step, t, vote.dt, vote.reason, solid_->n_cells(), true);
-  progress.finish();
+    void advance(double dt, double, long) { sim.solid_->advance(dt); }
+    void check() const { sim.solid_->check_finite(); }
+    void frame() { write_frame(); }
+    void checkpoint() { write_checkpoint(); }
+    std::size_t count() const { return sim.solid_->n_cells(); }
+    void stopped(const std::string& why) {
+      write_frame(); // the last state, for inspection, and a checkpoint of it
+      write_checkpoint();
+      write_error(why);
+    }
+  } loop{*this, frame, checkpoint, [&](const std::string& why) {
+           fill_summary(step, t, wall());
+           summary_.status = "error: " + why;
+           io::write_summary(summary_path, summary_);
+         }};
+  step_to_end(scene_, loop, t, step, progress);
   frame();
   checkpoint();
   fill_summary(step, t, wall());

@@ -111,12 +111,7 @@ void HybridSimulation<dim>::fill_summary(long steps, double t, double wall_s, do
   s.elements = solid_->n_cells();
   s.nodes = solid_->n_nodes();
   s.element_updates_per_s = 0;
-  s.mass_rel = std::abs(now.mass - initial_.mass) / initial_.mass;
-  s.momentum_rel = initial_.momentum_scale > 0
-                       ? (now.momentum - initial_.momentum).norm() / initial_.momentum_scale
-                       : (now.momentum - initial_.momentum).norm();
-  const double e0 = std::abs(initial_.total());
-  s.energy_rel = e0 > 0 ? std::abs(now.total() - initial_.total()) / e0 : 0.0;
+  fill_conservation(s, initial_, now);
   s.hybrid = true;
   const auto& log = hybrid_->log();
   s.conversions = long(log.size());

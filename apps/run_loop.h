@@ -9,14 +9,27 @@
 #include "apps/simulation.h"
 #include "fem/solid.h"
 #include "io/progress.h"
+#include "io/summary.h"
 #include "problems/scene.h"
 #include "sph/particle_system.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <string>
 
 namespace app {
+
+/// The relative conservation errors of a run into its summary: mass, momentum against the start's
+/// sum of m |v| (absolute if that is 0), total energy against the start's.
+template <class Totals>
+void fill_conservation(io::RunSummary& s, const Totals& initial, const Totals& now) {
+  s.mass_rel = initial.mass > 0 ? std::abs(now.mass - initial.mass) / initial.mass : 0.0;
+  const double dp = (now.momentum - initial.momentum).norm();
+  s.momentum_rel = initial.momentum_scale > 0 ? dp / initial.momentum_scale : dp;
+  const double e0 = std::abs(initial.total());
+  s.energy_rel = e0 > 0 ? std::abs(now.total() - initial.total()) / e0 : 0.0;
+}
 
 /// A part's limit on the step: dt, why, and where ("particle 12", "element 3").
 struct StepLimit {

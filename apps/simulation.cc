@@ -6,6 +6,7 @@
 
 #include "apps/fem_simulation.h"
 #include "apps/hybrid_simulation.h"
+#include "apps/run_loop.h"
 
 #include "io/checkpoint.h"
 #include "io/output.h"
@@ -21,6 +22,7 @@
 #include <filesystem>
 #include <functional>
 #include <sstream>
+#include <type_traits>
 
 namespace app {
 
@@ -47,12 +49,7 @@ void Simulation<dim>::fill_summary(long steps, double t, double wall_s, double p
   summary_.threads = omp_get_max_threads();
   summary_.particles = system_->n_real();
   summary_.pair_interactions_per_s = wall_s > 0 ? pairs / wall_s : 0.0;
-  summary_.mass_rel = std::abs(now.mass - initial_.mass) / initial_.mass;
-  summary_.momentum_rel = initial_.momentum_scale > 0
-                              ? (now.momentum - initial_.momentum).norm() / initial_.momentum_scale
-                              : (now.momentum - initial_.momentum).norm();
-  const double e0 = std::abs(initial_.total());
-  summary_.energy_rel = e0 > 0 ? std::abs(now.total() - initial_.total()) / e0 : 0.0;
+  fill_conservation(summary_, initial_, now);
   summary_.observables = problems::measure<dim>(scene_, system_->particles());
 }
 
@@ -127,93 +124,70 @@ void Simulation<dim>::run() {
     last_frame = step;
   };
   frame();
-  sph::TimeStepVote vote{0, "start", -1};
-  double dt_first = 0;
-  try {
-    system_->check_finite();
-    while (t < scene_.end_time * (1 - 1e-12) && step < scene_.max_steps) {
-      vote = system_->stable_time_step();
-      if (dt_first == 0) dt_first = vote.dt; // the first step of this run (also after a restart)
-      const double floor = std::max(scene_.min_dt, scene_.min_dt_fraction * dt_first);
-      if (!(vote.dt >= floor)) {
-        std::ostringstream msg;
-        msg << "the stable time step " << vote.dt << " s (" << vote.reason << " at particle "
-            << vote.index << ") fell below the floor " << floor << " s";
-        throw sph::StateError(msg.str(), vote.index);
-      }
-      const double dt = std::min(vote.dt, scene_.end_time - t);
-      system_->advance(dt);
-      t += dt;
-      ++step;
-      pairs += double(system_->pair_interactions());
-      system_->check_finite();
-      if (scene_.frame_interval > 0 && step % scene_.frame_interval == 0) frame();
-      if (scene_.checkpoint_interval > 0 && step % scene_.checkpoint_interval == 0) checkpoint();
-      progress.update(step, t, dt, vote.reason + " @" + std::to_string(vote.index),
-                      system_->n_real());
+  struct Loop {
+    Simulation& sim;
+    double& pairs;
+    std::function<void()> write_frame, write_checkpoint;
+    std::function<void(const std::string&)> write_error;
+    StepLimit limit() const {
+      const auto v = sim.system_->stable_time_step();
+      return {v.dt, v.reason, "particle " + std::to_string(v.index)};
     }
-  } catch (const sph::StateError& e) {
-    progress.finish();
-    std::ostringstream msg;
-    msg << "step " << step + 1 << ", t = " << t << " s: " << e.what();
-    frame(); // the last state, for inspection, and a checkpoint of it
-    checkpoint();
-    fill_summary(step, t, wall(), pairs);
-    summary_.status = "error: " + msg.str();
-    io::write_summary(summary_path, summary_);
-    throw RunError(msg.str());
-  }
-  progress.update(step, t, vote.dt, vote.reason, system_->n_real(), true);
-  progress.finish();
+    void advance(double dt, double, long) {
+      sim.system_->advance(dt);
+      pairs += double(sim.system_->pair_interactions());
+    }
+    void check() const { sim.system_->check_finite(); }
+    void frame() { write_frame(); }
+    void checkpoint() { write_checkpoint(); }
+    std::size_t count() const { return sim.system_->n_real(); }
+    void stopped(const std::string& why) {
+      write_frame(); // the last state, for inspection, and a checkpoint of it
+      write_checkpoint();
+      write_error(why);
+    }
+  } loop{*this, pairs, frame, checkpoint, [&](const std::string& why) {
+           fill_summary(step, t, wall(), pairs);
+           summary_.status = "error: " + why;
+           io::write_summary(summary_path, summary_);
+         }};
+  step_to_end(scene_, loop, t, step, progress);
   frame();
   checkpoint();
   fill_summary(step, t, wall(), pairs);
   io::write_summary(summary_path, summary_);
 }
 
+namespace {
+
+/// Run `Sim<dim>` on the scene; `Sim` exists in the dimensions of `dims`.
+template <template <int> class Sim, int... dims>
+io::RunSummary run_in(const problems::Scene& scene, const std::string& prm, const char* method) {
+  io::RunSummary out;
+  bool ran = false;
+  auto one = [&](auto d) {
+    if (scene.dim != decltype(d)::value) return;
+    Sim<decltype(d)::value> sim(scene, prm);
+    sim.run();
+    out = sim.summary();
+    ran = true;
+  };
+  (one(std::integral_constant<int, dims>{}), ...);
+  if (!ran)
+    throw std::invalid_argument(scene.file + ": Method = " + method + " needs Dimension = 2 or 3");
+  return out;
+}
+
+} // namespace
+
 io::RunSummary run_scene(const problems::Scene& scene, const std::string& effective_prm) {
-  if (scene.method == problems::Method::fem) {
-    if (scene.dim == 2) {
-      FemSimulation<2> sim(scene, effective_prm);
-      sim.run();
-      return sim.summary();
-    }
-    if (scene.dim == 3) {
-      FemSimulation<3> sim(scene, effective_prm);
-      sim.run();
-      return sim.summary();
-    }
-    throw std::invalid_argument(scene.file + ": Method = fem needs Dimension = 2 or 3");
-  }
-  if (scene.method == problems::Method::hybrid) {
-    if (scene.dim == 2) {
-      HybridSimulation<2> sim(scene, effective_prm);
-      sim.run();
-      return sim.summary();
-    }
-    if (scene.dim == 3) {
-      HybridSimulation<3> sim(scene, effective_prm);
-      sim.run();
-      return sim.summary();
-    }
-    throw std::invalid_argument(scene.file + ": Method = hybrid needs Dimension = 2 or 3");
-  }
-  switch (scene.dim) {
-  case 1: {
-    Simulation<1> sim(scene, effective_prm);
-    sim.run();
-    return sim.summary();
-  }
-  case 2: {
-    Simulation<2> sim(scene, effective_prm);
-    sim.run();
-    return sim.summary();
-  }
-  default: {
-    Simulation<3> sim(scene, effective_prm);
-    sim.run();
-    return sim.summary();
-  }
+  switch (scene.method) {
+  case problems::Method::fem:
+    return run_in<FemSimulation, 2, 3>(scene, effective_prm, "fem");
+  case problems::Method::hybrid:
+    return run_in<HybridSimulation, 2, 3>(scene, effective_prm, "hybrid");
+  default:
+    return run_in<Simulation, 1, 2, 3>(scene, effective_prm, "sph");
   }
 }
 

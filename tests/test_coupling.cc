@@ -4,8 +4,7 @@
  *        particles' smoothing lengths follow the element's shape.
  */
 #include "coupling/convert.h"
-#include "materials/eos.h"
-#include "materials/strength.h"
+#include "armco_iron.h"
 
 #include <deal.II/grid/grid_generator.h>
 
@@ -13,14 +12,7 @@
 
 namespace {
 
-materials::Material iron() {
-  materials::Material m;
-  m.name = "armco_iron";
-  m.density = 7850;
-  m.eos = std::make_shared<materials::MieGruneisen>(7850, 3630, 1.8, 1.81);
-  m.strength = std::make_shared<materials::ElasticPerfectlyPlastic>(80e9, 0.6e9);
-  return m;
-}
+materials::Material iron() { return test_scenes::armco_iron(); }
 
 struct Sums {
   double mass = 0, energy = 0;

@@ -5,8 +5,7 @@
  *        with the energy accounted; elements that meet a criterion convert and are logged.
  */
 #include "coupling/hybrid.h"
-#include "materials/eos.h"
-#include "materials/strength.h"
+#include "armco_iron.h"
 
 #include <deal.II/grid/grid_generator.h>
 
@@ -16,14 +15,7 @@
 
 namespace {
 
-materials::Material iron() {
-  materials::Material m;
-  m.name = "armco_iron";
-  m.density = 7850;
-  m.eos = std::make_shared<materials::MieGruneisen>(7850, 3630, 1.8, 1.81);
-  m.strength = std::make_shared<materials::ElasticPerfectlyPlastic>(80e9, 0.6e9);
-  return m;
-}
+materials::Material iron() { return test_scenes::armco_iron(); }
 
 /// A 10 x 30 mesh of the Taylor plate at 200 m/s onto a wall at y = 0.
 void taylor_mesh(fem::Solid<2>& solid) {
@@ -146,4 +138,31 @@ TEST(Hybrid, ElementsPastTheirLimitConvertAndAreLogged) {
   // the converted particles sit where the impact face was, and everything is still there
   for (std::size_t i = 0; i < particles.n_real(); ++i) EXPECT_LT(particles.particles().x[i][1], 0.01);
   EXPECT_NEAR(hybrid.totals().mass, mass, 1e-12 * mass);
+}
+
+TEST(Hybrid, AnInvertedElementConvertsInsteadOfStoppingTheRun) {
+  // one node of a 2 x 2 mesh driven through the opposite side of its element in one step
+  fem::FemOptions keep;
+  keep.keep_failed = true;
+  fem::Solid<2> solid({iron()}, keep, {});
+  dealii::GridGenerator::subdivided_hyper_rectangle(solid.triangulation(), {2u, 2u},
+                                                    dealii::Point<2>(0, 0),
+                                                    dealii::Point<2>(2e-3, 2e-3));
+  solid.setup({{0, Eigen::Vector2d::Zero(), 0.0}});
+  sph::ParticleSystem<2> particles({iron()}, {}, {}, {});
+  coupling::Hybrid<2> hybrid(solid, particles, {}); // no criterion: only inversion converts
+  hybrid.initialise();
+  std::vector<fem::Vec<2>> v(solid.n_nodes(), fem::Vec<2>::Zero());
+  std::size_t corner = 0; // the node at the origin: a corner of element 0 only
+  for (std::size_t k = 0; k < solid.n_nodes(); ++k)
+    if (solid.positions()[k].norm() < 1e-12) corner = k;
+  v[corner] = fem::Vec<2>(3e-3, 3e-3) / 1e-6; // past the element's far corner in 1 us
+  solid.move_nodes(v, 1e-6);
+  ASSERT_EQ(solid.failed_elements().size(), 1u);
+  EXPECT_EQ(hybrid.convert(1e-6, 1), 1u);
+  ASSERT_EQ(hybrid.log().size(), 1u);
+  EXPECT_EQ(hybrid.log()[0].criterion, "inverted");
+  EXPECT_EQ(hybrid.log()[0].element, solid.failed_elements()[0]);
+  EXPECT_EQ(solid.n_alive(), 3u);
+  EXPECT_EQ(particles.n_real(), 4u);
 }

@@ -5,6 +5,7 @@
  */
 #pragma once
 
+#include "armco_iron.h"
 #include "problems/builders.h"
 #include "sph/particle_system.h"
 
@@ -21,12 +22,7 @@ inline problems::Scene two_blocks(double cfl, double artificial_stress = 0, bool
   sc.sph.cfl = cfl;
   sc.sph.artificial_stress = artificial_stress;
   sc.sph.asph = asph;
-  materials::Material iron;
-  iron.name = "armco_iron";
-  iron.density = 7850;
-  iron.eos = std::make_shared<materials::MieGruneisen>(7850, 3630, 1.8, 1.81);
-  iron.strength = std::make_shared<materials::ElasticPerfectlyPlastic>(80e9, 0.6e9);
-  sc.materials = {iron};
+  sc.materials = {armco_iron()};
   const double dx = 0.5e-3;
   problems::BodySpec a; // 12 x 10 block moving right at 300 m/s
   a.lower_corner = {0.0, 0.0};
