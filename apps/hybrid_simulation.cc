@@ -29,8 +29,6 @@ namespace fs = std::filesystem;
 template <int dim>
 HybridSimulation<dim>::HybridSimulation(const problems::Scene& scene, std::string effective_prm)
     : scene_(scene), effective_prm_(std::move(effective_prm)) {
-  if (!scene_.restart_file.empty())
-    throw std::invalid_argument(scene_.file + ": --restart is not available for hybrid scenes yet");
   fem::FemOptions fe = scene_.fem;
   fe.keep_failed = true; // inverted elements convert
   solid_ = build_solid<dim>(scene_, fe);
@@ -171,19 +169,19 @@ void HybridSimulation<dim>::run() {
   if (!effective_prm_.empty())
     io::write_atomically((dir / "parameters.prm").string(), effective_prm_);
   const std::string summary_path = (dir / "summary.json").string();
-  const std::string base = scene_.name + (scene_.variant.empty() ? "" : "_" + scene_.variant);
+  std::string base = scene_.name + (scene_.variant.empty() ? "" : "_" + scene_.variant);
   const auto start = std::chrono::steady_clock::now();
   auto wall = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   io::Progress progress(scene_.quiet, scene_.end_time);
-  io::FrameWriter writer(scene_.output_dir, base, "particles");
 
   double t = 0, pairs = 0;
   long step = 0, last_frame = -1;
   std::size_t logged = 0;
   std::ostringstream history;
   history << "t_s,particles,elements_alive,conversions,kinetic_J,internal_J,interface_work_J\n";
+  std::string history_name = "history.csv", prefix = "particles", mesh_prefix = "mesh";
 
   hybrid_->initialise();
   if (scene_.coupling.convert_at_start) {
@@ -192,7 +190,27 @@ void HybridSimulation<dim>::run() {
       all[c] = c;
     hybrid_->convert_elements(all, 0.0, 0, "at start");
   }
-  initial_ = hybrid_->totals();
+  if (!scene_.restart_file.empty()) {
+    const auto c = io::read_hybrid_checkpoint<dim>(scene_.restart_file);
+    if (c.scene != scene_.name || c.method != problems::to_string(scene_.method))
+      throw io::CheckpointError(scene_.restart_file + ": a checkpoint of " + c.scene + " (" +
+                                c.method + "), not of " + scene_.name + " (" +
+                                problems::to_string(scene_.method) + ")");
+    solid_->restore(c.mesh);
+    particles_->restore(c.particles, true);
+    hybrid_->restore(c.coupling);
+    t = c.time;
+    step = c.step;
+    logged = hybrid_->log().size();
+    // a restarted run writes its own series beside the first one
+    const std::string r = "_restart_" + std::to_string(step);
+    base += r;
+    history_name = "history" + r + ".csv";
+    prefix = "particles_r" + std::to_string(step);
+    mesh_prefix = "mesh_r" + std::to_string(step);
+  }
+  io::FrameWriter writer(scene_.output_dir, base, prefix);
+  initial_ = hybrid_->totals(); // conservation is measured from the start of this run
 
   struct Model {
     HybridSimulation& sim;
@@ -204,6 +222,8 @@ void HybridSimulation<dim>::run() {
     std::ostringstream& history;
     io::FrameWriter& writer;
     const std::string& summary_path;
+    const std::string& history_name;
+    const std::string& mesh_prefix;
     std::function<double()> wall;
 
     StepLimit limit() const {
@@ -226,7 +246,7 @@ void HybridSimulation<dim>::run() {
               << sim.hybrid_->log().size() << "," << tot.kinetic << "," << tot.internal << ","
               << sim.hybrid_->interface_work() << "\n";
       const fs::path dir(sim.scene_.output_dir);
-      io::write_atomically((dir / "history.csv").string(), history.str());
+      io::write_atomically((dir / history_name).string(), history.str());
       if (sim.hybrid_->log().size() != logged) {
         io::write_atomically((dir / "conversions.csv").string(),
                              conversion_table(sim.hybrid_->log()));
@@ -235,17 +255,16 @@ void HybridSimulation<dim>::run() {
       if (!sim.scene_.write_frames) return;
       writer.write(*sim.particles_, t, step);
       std::ostringstream name;
-      name << "frames/mesh_" << std::setw(6) << std::setfill('0') << writer.frames() - 1 << ".vtu";
+      name << "frames/" << mesh_prefix << "_" << std::setw(6) << std::setfill('0') << writer.frames() - 1 << ".vtu";
       sim.solid_->write_vtu((dir / name.str()).string(), t, step);
       writer.add_part(t, name.str(), 1);
     }
     void checkpoint() const {
       const fs::path dir(sim.scene_.output_dir);
-      const std::string method = problems::to_string(sim.scene_.method);
-      io::write_checkpoint<dim>((dir / "checkpoint_particles.h5").string(),
-                                {sim.scene_.name, method, t, step, sim.particles_->snapshot()});
-      io::write_fem_checkpoint<dim>((dir / "checkpoint_mesh.h5").string(),
-                                    {sim.scene_.name, method, t, step, sim.solid_->snapshot()});
+      io::write_hybrid_checkpoint<dim>(
+          (dir / "checkpoint.h5").string(),
+          {sim.scene_.name, problems::to_string(sim.scene_.method), t, step,
+           sim.particles_->snapshot(), sim.solid_->snapshot(), sim.hybrid_->snapshot()});
     }
     std::size_t count() const { return sim.particles_->n_real() + sim.solid_->n_alive(); }
     void stopped(const std::string& why) {
@@ -255,7 +274,8 @@ void HybridSimulation<dim>::run() {
       sim.summary_.status = "error: " + why;
       io::write_summary(summary_path, sim.summary_);
     }
-  } model{*this, t, step, pairs, last_frame, logged, history, writer, summary_path, wall};
+  } model{*this,  t,           step,         pairs,       last_frame, logged, history,
+          writer, summary_path, history_name, mesh_prefix, wall};
 
   model.frame();
   step_to_end(scene_, model, t, step, progress);

@@ -123,9 +123,11 @@ void Hybrid<dim>::apply_reactions() {
   const auto& pw = particles_.interface_power();
   power_.assign(solid_.n_nodes(), 0.0);
   if (iface_nodes_.empty()) {
+    forces_.clear();
     solid_.set_external_forces({});
     return;
   }
+  forces_ = f;
   std::vector<fem::Vec<dim>> forces(solid_.n_nodes(), fem::Vec<dim>::Zero());
   for (std::size_t j = 0; j < iface_nodes_.size(); ++j) {
     forces[std::size_t(iface_nodes_[j])] = f[j];
@@ -165,8 +167,7 @@ HybridVote Hybrid<dim>::stable_time_step() const {
     if (pv.dt < vote.dt) vote = {pv.dt, pv.reason, "particle " + std::to_string(pv.index)};
   }
   // an interface node moves like a particle: the particles' acceleration limit, sqrt(h / |a|)
-  const auto& f = particles_.interface_forces();
-  for (std::size_t j = 0; j < iface_nodes_.size() && j < f.size(); ++j) {
+  for (std::size_t j = 0; j < iface_nodes_.size() && j < forces_.size(); ++j) {
     const std::size_t k = std::size_t(iface_nodes_[j]);
     const double a = solid_.accelerations()[k].norm();
     if (!(a > 0)) continue;
@@ -182,7 +183,7 @@ void Hybrid<dim>::advance(double dt, double t_end, long step) {
   if (particles_.n_real() == 0) {
     solid_.advance(dt);
   } else {
-    const std::vector<fem::Vec<dim>> f_old = particles_.interface_forces();
+    const std::vector<fem::Vec<dim>> f_old = forces_;
     const std::vector<int> nodes_old = iface_nodes_;
     deposit(hdt);
     particles_.begin_step(dt);
@@ -195,7 +196,7 @@ void Hybrid<dim>::advance(double dt, double t_end, long step) {
     deposit(hdt);
     solid_.end_step(dt);
     // the work of the interface forces on the nodes over the step (trapezoidal in the force)
-    const auto& f_new = particles_.interface_forces();
+    const auto& f_new = forces_;
     for (std::size_t j = 0; j < nodes_old.size(); ++j)
       work_ += hdt * f_old[j].dot(v_mid[std::size_t(nodes_old[j])]);
     for (std::size_t j = 0; j < iface_nodes_.size(); ++j)
@@ -304,6 +305,40 @@ HybridTotals<dim> Hybrid<dim>::totals() const {
   t.momentum = fe.momentum + pt.momentum;
   t.momentum_scale = fe.momentum_scale + pt.momentum_scale;
   return t;
+}
+
+template <int dim>
+HybridSnapshot<dim> Hybrid<dim>::snapshot() const {
+  return {iface_nodes_, near_nodes_,   forces_,       power_,       node_h_, node_x_sel_,
+          particle_x_sel_, support_sel_, margin_, node_support_, work_,   heat_,
+          log_};
+}
+
+template <int dim>
+void Hybrid<dim>::restore(const HybridSnapshot<dim>& s) {
+  const std::size_t nn = solid_.n_nodes();
+  auto nodes_ok = [nn](const std::vector<int>& v) {
+    for (const int k : v)
+      if (k < 0 || std::size_t(k) >= nn) return false;
+    return true;
+  };
+  if (!nodes_ok(s.iface_nodes) || !nodes_ok(s.near_nodes) || s.forces.size() != s.iface_nodes.size() ||
+      s.node_h.size() != s.iface_nodes.size() || (!s.power.empty() && s.power.size() != nn) ||
+      (!s.node_x_sel.empty() && s.node_x_sel.size() != nn))
+    throw std::invalid_argument("restart: the coupling state does not fit the scene's mesh");
+  iface_nodes_ = s.iface_nodes;
+  near_nodes_ = s.near_nodes;
+  forces_ = s.forces;
+  power_ = s.power;
+  node_h_ = s.node_h;
+  node_x_sel_ = s.node_x_sel;
+  particle_x_sel_ = s.particle_x_sel;
+  support_sel_ = s.support_sel;
+  margin_ = s.margin;
+  node_support_ = s.node_support;
+  work_ = s.work;
+  heat_ = s.heat;
+  log_ = s.log;
 }
 
 template class Hybrid<2>;

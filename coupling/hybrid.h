@@ -75,6 +75,17 @@ struct HybridTotals {
   double total() const { return kinetic + internal; }
 };
 
+/// What the coupling itself carries between steps, for checkpoints (the two parts have their own).
+template <int dim>
+struct HybridSnapshot {
+  std::vector<int> iface_nodes, near_nodes;
+  std::vector<Eigen::Matrix<double, dim, 1>> forces; ///< on each interface point
+  std::vector<double> power, node_h;
+  std::vector<Eigen::Matrix<double, dim, 1>> node_x_sel, particle_x_sel;
+  double support_sel = 0, margin = 0, node_support = 0, work = 0, heat = 0;
+  std::vector<ConversionEvent> log;
+};
+
 template <int dim>
 class Hybrid {
  public:
@@ -94,6 +105,9 @@ class Hybrid {
                         const std::string& criterion);
 
   HybridTotals<dim> totals() const;
+  HybridSnapshot<dim> snapshot() const;
+  /// Continue from a snapshot (after both parts were restored from theirs).
+  void restore(const HybridSnapshot<dim>& s);
   const std::vector<ConversionEvent>& log() const { return log_; }
   /// Work the particles did on the mesh nodes [J], and the energy the interface moved into the
   /// elements [J], since the start.
@@ -135,6 +149,7 @@ class Hybrid {
   double node_support_ = 0; ///< the largest support of an interface point at the last evaluation
   std::vector<double> node_h_; ///< h of each interface point at the last evaluation
   std::vector<double> power_;      ///< per node: the interface power of the last evaluation [W]
+  std::vector<fem::Vec<dim>> forces_; ///< on each interface point, from the last evaluation [N]
   std::vector<ConversionEvent> log_;
   double work_ = 0, heat_ = 0;
 };

@@ -531,8 +531,9 @@ void Solid<dim>::remove_element(std::size_t c) {
 
 template <int dim>
 FemSnapshot<dim> Solid<dim>::snapshot() const {
-  FemSnapshot<dim> s{x_,         v_,       a_,        v_mid_, volume_, rho_, e_, p_,     c_,
-                     jac_ratio_, dt_cell_, dt_cell0_, {},     {},      {},   m_, alive_, steps_};
+  FemSnapshot<dim> s{x_,         v_,       a_,        v_mid_, volume_, rho_, e_,     p_,
+                     c_,         jac_ratio_, dt_cell_, dt_cell0_, {},    {},   {},     m_,
+                     alive_,     f_ext_,     steps_};
   for (const auto* h : qp_) {
     s.qp_s.push_back(h->s);
     s.qp_eps_p.push_back(h->eps_p);
@@ -560,6 +561,7 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   check(s.qp_T.size(), nq, "Gauss-point values");
   check(s.node_mass.size(), nn, "node masses");
   check(s.alive.size(), nc, "element flags");
+  if (!s.f_ext.empty()) check(s.f_ext.size(), nn, "external forces");
   x_ = s.x;
   v_ = s.v;
   a_ = s.a;
@@ -574,8 +576,9 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   dt_cell0_ = s.dt_cell0;
   m_ = s.node_mass;
   alive_ = s.alive;
+  f_ext_ = s.f_ext;
   for (std::size_t k = 0; k < nn; ++k) // until the next update (removals use it)
-    f_int_[k] = m_[k] * a_[k];
+    f_int_[k] = m_[k] * a_[k] - (f_ext_.empty() ? Vec<dim>::Zero() : f_ext_[k]);
   for (std::size_t c = 0; c < nc; ++c)
     if (!alive_[c])
       for (auto& f : cell_force_[c])

@@ -96,6 +96,7 @@ struct FemSnapshot {
   std::vector<double> qp_eps_p, qp_T;
   std::vector<double> node_mass; ///< lumped masses (elements may have been removed)
   std::vector<int> alive;
+  std::vector<Vec<dim>> f_ext; ///< external nodal forces (empty: none)
   long steps = 0;
 };
 

@@ -6,6 +6,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <type_traits>
 #include <vector>
@@ -218,115 +219,128 @@ Header read_file(const std::string& path, const char* format, const char* what, 
 
 } // namespace
 
+namespace {
+
+/// The datasets of a particle snapshot (groups particles/, rates/, lists/ and two attributes).
+template <int dim>
+void put_particles(Writer& w, const sph::Snapshot<dim>& s) {
+  const auto& p = s.particles;
+  w.data("particles/x", p.x);
+  w.data("particles/v", p.v);
+  w.data("particles/rho", p.rho);
+  w.data("particles/e", p.e);
+  w.data("particles/h", p.h);
+  w.data("particles/s", p.s);
+  w.data("particles/m", p.m);
+  w.data("particles/eps_p", p.eps_p);
+  w.data("particles/T", p.T);
+  w.data("particles/material", p.material);
+  w.data("particles/origin", p.origin);
+  w.data("particles/born", p.born);
+  w.data("particles/p", p.p);
+  w.data("particles/c", p.c);
+  w.data("particles/H", p.H);
+  const auto& r = s.rates;
+  w.data("rates/dv", r.dv);
+  w.data("rates/drho", r.drho);
+  w.data("rates/de", r.de);
+  w.data("rates/dh", r.dh);
+  w.data("rates/ds", r.ds);
+  w.data("rates/dH", r.dH);
+  w.data("rates/grad_v", r.grad_v);
+  w.data("rates/max_mu", r.max_mu);
+  w.data("rates/eq_rate", r.eq_rate);
+  std::vector<long> offsets{0};
+  std::vector<int> indices;
+  for (const auto& l : s.lists) {
+    indices.insert(indices.end(), l.begin(), l.end());
+    offsets.push_back(long(indices.size()));
+  }
+  w.data("lists/offsets", offsets);
+  w.data("lists/indices", indices);
+  w.data("lists/x_at_build", s.x_at_build);
+  w.data("lists/list_radius", s.list_radius);
+  w.data("lists/ghost_source", s.ghost_source);
+  w.data("lists/h_lo", s.h_lo);
+  w.data("lists/h_hi", s.h_hi);
+  w.data("lists/H_at_build", s.H_at_build);
+  w.data("lists/interface_x_at_build", s.interface_x_at_build);
+  w.attribute("search_radius", s.search_radius);
+  w.attribute("internal_steps", s.steps);
+}
+
+
+/// Read what put_particles() wrote.
+template <int dim>
+void get_particles(Reader& rd, sph::Snapshot<dim>& s) {
+  auto& p = s.particles;
+  p.x = rd.data<sph::Vec<dim>>("particles/x");
+  const long n = long(p.x.size());
+  p.v = rd.data<sph::Vec<dim>>("particles/v", n);
+  p.rho = rd.data<double>("particles/rho", n);
+  p.e = rd.data<double>("particles/e", n);
+  p.h = rd.data<double>("particles/h", n);
+  p.s = rd.data<sph::Mat3>("particles/s", n);
+  p.m = rd.data<double>("particles/m", n);
+  p.eps_p = rd.data<double>("particles/eps_p", n);
+  p.T = rd.data<double>("particles/T", n);
+  p.material = rd.data<int>("particles/material", n);
+  p.origin = rd.data<int>("particles/origin", n);
+  p.born = rd.data<double>("particles/born", n);
+  p.p = rd.data<double>("particles/p", n);
+  p.c = rd.data<double>("particles/c", n);
+  p.H = rd.data<sph::MatD<dim>>("particles/H");
+  if (!p.H.empty() && long(p.H.size()) != n) rd.fail("particles/H has the wrong length");
+  p.n_real = std::size_t(n);
+  auto& r = s.rates;
+  r.dv = rd.data<sph::Vec<dim>>("rates/dv", n);
+  r.drho = rd.data<double>("rates/drho", n);
+  r.de = rd.data<double>("rates/de", n);
+  r.dh = rd.data<double>("rates/dh", n);
+  r.ds = rd.data<sph::Mat3>("rates/ds", n);
+  r.dH = rd.data<sph::MatD<dim>>("rates/dH", p.H.empty() ? 0 : n);
+  r.grad_v = rd.data<sph::Mat3>("rates/grad_v", n);
+  r.max_mu = rd.data<double>("rates/max_mu", n);
+  r.eq_rate = rd.data<double>("rates/eq_rate", n);
+  const auto offsets = rd.data<long>("lists/offsets");
+  const auto indices = rd.data<int>("lists/indices");
+  if (offsets.empty() || offsets.back() != long(indices.size()))
+    rd.fail("inconsistent neighbour lists");
+  s.lists.resize(offsets.size() - 1);
+  for (std::size_t i = 0; i + 1 < offsets.size(); ++i) {
+    if (offsets[i] > offsets[i + 1] || offsets[i] < 0) rd.fail("inconsistent neighbour lists");
+    s.lists[i].assign(indices.begin() + offsets[i], indices.begin() + offsets[i + 1]);
+  }
+  s.x_at_build = rd.data<sph::Vec<dim>>("lists/x_at_build");
+  s.list_radius = rd.data<double>("lists/list_radius");
+  s.ghost_source = rd.data<std::array<int, 2>>("lists/ghost_source");
+  s.h_lo = rd.data<double>("lists/h_lo");
+  s.h_hi = rd.data<double>("lists/h_hi");
+  s.H_at_build = rd.data<sph::MatD<dim>>("lists/H_at_build");
+  s.interface_x_at_build = rd.data<sph::Vec<dim>>("lists/interface_x_at_build");
+  s.search_radius = rd.number<double>("search_radius");
+  s.steps = rd.number<long>("internal_steps");
+  // indices must point at real particles, ghosts or interface points
+  const long n_all = n + long(s.ghost_source.size()) + long(s.interface_x_at_build.size());
+  for (int j : indices)
+    if (j < 0 || j >= n_all) rd.fail("a neighbour index out of range");
+  for (const auto& g : s.ghost_source)
+    if (g[0] < 0 || g[0] >= n) rd.fail("a ghost source out of range");
+}
+
+} // namespace
+
 template <int dim>
 void write_checkpoint(const std::string& path, const Checkpoint<dim>& c) {
-  write_file<dim>(path, format_name, {c.scene, c.method, c.time, c.step}, [&](Writer& w) {
-    const auto& s = c.state;
-    const auto& p = s.particles;
-    w.data("particles/x", p.x);
-    w.data("particles/v", p.v);
-    w.data("particles/rho", p.rho);
-    w.data("particles/e", p.e);
-    w.data("particles/h", p.h);
-    w.data("particles/s", p.s);
-    w.data("particles/m", p.m);
-    w.data("particles/eps_p", p.eps_p);
-    w.data("particles/T", p.T);
-    w.data("particles/material", p.material);
-    w.data("particles/origin", p.origin);
-    w.data("particles/born", p.born);
-    w.data("particles/p", p.p);
-    w.data("particles/c", p.c);
-    w.data("particles/H", p.H);
-    const auto& r = s.rates;
-    w.data("rates/dv", r.dv);
-    w.data("rates/drho", r.drho);
-    w.data("rates/de", r.de);
-    w.data("rates/dh", r.dh);
-    w.data("rates/ds", r.ds);
-    w.data("rates/dH", r.dH);
-    w.data("rates/grad_v", r.grad_v);
-    w.data("rates/max_mu", r.max_mu);
-    w.data("rates/eq_rate", r.eq_rate);
-    std::vector<long> offsets{0};
-    std::vector<int> indices;
-    for (const auto& l : s.lists) {
-      indices.insert(indices.end(), l.begin(), l.end());
-      offsets.push_back(long(indices.size()));
-    }
-    w.data("lists/offsets", offsets);
-    w.data("lists/indices", indices);
-    w.data("lists/x_at_build", s.x_at_build);
-    w.data("lists/list_radius", s.list_radius);
-    w.data("lists/ghost_source", s.ghost_source);
-    w.data("lists/h_lo", s.h_lo);
-    w.data("lists/h_hi", s.h_hi);
-    w.data("lists/H_at_build", s.H_at_build);
-    w.data("lists/interface_x_at_build", s.interface_x_at_build);
-    w.attribute("search_radius", s.search_radius);
-    w.attribute("internal_steps", s.steps);
-  });
+  write_file<dim>(path, format_name, {c.scene, c.method, c.time, c.step},
+                  [&](Writer& w) { put_particles<dim>(w, c.state); });
 }
 
 template <int dim>
 Checkpoint<dim> read_checkpoint(const std::string& path) {
   Checkpoint<dim> c;
-  const Header h = read_file<dim>(path, format_name, "an impact checkpoint", [&](Reader& rd) {
-    auto& s = c.state;
-    auto& p = s.particles;
-    p.x = rd.data<sph::Vec<dim>>("particles/x");
-    const long n = long(p.x.size());
-    p.v = rd.data<sph::Vec<dim>>("particles/v", n);
-    p.rho = rd.data<double>("particles/rho", n);
-    p.e = rd.data<double>("particles/e", n);
-    p.h = rd.data<double>("particles/h", n);
-    p.s = rd.data<sph::Mat3>("particles/s", n);
-    p.m = rd.data<double>("particles/m", n);
-    p.eps_p = rd.data<double>("particles/eps_p", n);
-    p.T = rd.data<double>("particles/T", n);
-    p.material = rd.data<int>("particles/material", n);
-    p.origin = rd.data<int>("particles/origin", n);
-    p.born = rd.data<double>("particles/born", n);
-    p.p = rd.data<double>("particles/p", n);
-    p.c = rd.data<double>("particles/c", n);
-    p.H = rd.data<sph::MatD<dim>>("particles/H");
-    if (!p.H.empty() && long(p.H.size()) != n) rd.fail("particles/H has the wrong length");
-    p.n_real = std::size_t(n);
-    auto& r = s.rates;
-    r.dv = rd.data<sph::Vec<dim>>("rates/dv", n);
-    r.drho = rd.data<double>("rates/drho", n);
-    r.de = rd.data<double>("rates/de", n);
-    r.dh = rd.data<double>("rates/dh", n);
-    r.ds = rd.data<sph::Mat3>("rates/ds", n);
-    r.dH = rd.data<sph::MatD<dim>>("rates/dH", p.H.empty() ? 0 : n);
-    r.grad_v = rd.data<sph::Mat3>("rates/grad_v", n);
-    r.max_mu = rd.data<double>("rates/max_mu", n);
-    r.eq_rate = rd.data<double>("rates/eq_rate", n);
-    const auto offsets = rd.data<long>("lists/offsets");
-    const auto indices = rd.data<int>("lists/indices");
-    if (offsets.empty() || offsets.back() != long(indices.size()))
-      rd.fail("inconsistent neighbour lists");
-    s.lists.resize(offsets.size() - 1);
-    for (std::size_t i = 0; i + 1 < offsets.size(); ++i) {
-      if (offsets[i] > offsets[i + 1] || offsets[i] < 0) rd.fail("inconsistent neighbour lists");
-      s.lists[i].assign(indices.begin() + offsets[i], indices.begin() + offsets[i + 1]);
-    }
-    s.x_at_build = rd.data<sph::Vec<dim>>("lists/x_at_build");
-    s.list_radius = rd.data<double>("lists/list_radius");
-    s.ghost_source = rd.data<std::array<int, 2>>("lists/ghost_source");
-    s.h_lo = rd.data<double>("lists/h_lo");
-    s.h_hi = rd.data<double>("lists/h_hi");
-    s.H_at_build = rd.data<sph::MatD<dim>>("lists/H_at_build");
-    s.interface_x_at_build = rd.data<sph::Vec<dim>>("lists/interface_x_at_build");
-    s.search_radius = rd.number<double>("search_radius");
-    s.steps = rd.number<long>("internal_steps");
-    // indices must point at real particles, ghosts or interface points
-    const long n_all = n + long(s.ghost_source.size()) + long(s.interface_x_at_build.size());
-    for (int j : indices)
-      if (j < 0 || j >= n_all) rd.fail("a neighbour index out of range");
-    for (const auto& g : s.ghost_source)
-      if (g[0] < 0 || g[0] >= n) rd.fail("a ghost source out of range");
-  });
+  const Header h = read_file<dim>(path, format_name, "an impact checkpoint",
+                                  [&](Reader& rd) { get_particles<dim>(rd, c.state); });
   c.scene = h.scene;
   c.method = h.method;
   c.time = h.time;
@@ -357,26 +371,119 @@ void fem_fields(fem::FemSnapshot<dim>& s, Visit&& visit) {
   visit("gauss_points/T", s.qp_T);
   visit("nodes/m", s.node_mass);
   visit("elements/alive", s.alive);
+  visit("nodes/f_ext", s.f_ext);
+}
+
+/// The datasets of an FE snapshot under `prefix` (and its step counter as an attribute).
+template <int dim>
+void put_fem(Writer& w, const fem::FemSnapshot<dim>& snap, const std::string& prefix) {
+  w.attribute(prefix.empty() ? "internal_steps" : prefix + "internal_steps", snap.steps);
+  auto state = snap;
+  fem_fields<dim>(state, [&](const std::string& name, const auto& v) { w.data(prefix + name, v); });
+}
+
+template <int dim>
+void get_fem(Reader& rd, fem::FemSnapshot<dim>& s, const std::string& prefix) {
+  s.steps = rd.number<long>(prefix.empty() ? "internal_steps" : prefix + "internal_steps");
+  fem_fields<dim>(s, [&](const std::string& name, auto& v) {
+    v = rd.template data<typename std::decay_t<decltype(v)>::value_type>(prefix + name);
+  });
 }
 } // namespace
 
 template <int dim>
 void write_fem_checkpoint(const std::string& path, const FemCheckpoint<dim>& c) {
-  write_file<dim>(path, fem_format_name, {c.scene, c.method, c.time, c.step}, [&](Writer& w) {
-    w.attribute("internal_steps", c.state.steps);
-    auto state = c.state;
-    fem_fields<dim>(state, [&](const std::string& name, const auto& v) { w.data(name, v); });
-  });
+  write_file<dim>(path, fem_format_name, {c.scene, c.method, c.time, c.step},
+                  [&](Writer& w) { put_fem<dim>(w, c.state, ""); });
 }
 
 template <int dim>
 FemCheckpoint<dim> read_fem_checkpoint(const std::string& path) {
   FemCheckpoint<dim> c;
-  const Header h = read_file<dim>(path, fem_format_name, "an FE checkpoint", [&](Reader& rd) {
-    c.state.steps = rd.number<long>("internal_steps");
-    fem_fields<dim>(c.state, [&](const std::string& name, auto& v) {
-      v = rd.template data<typename std::decay_t<decltype(v)>::value_type>(name);
-    });
+  const Header h = read_file<dim>(path, fem_format_name, "an FE checkpoint",
+                                  [&](Reader& rd) { get_fem<dim>(rd, c.state, ""); });
+  c.scene = h.scene;
+  c.method = h.method;
+  c.time = h.time;
+  c.step = h.step;
+  return c;
+}
+
+namespace {
+constexpr const char* hybrid_format_name = "impact-hybrid-checkpoint-1";
+const std::vector<std::string> criteria{"inverted", "plastic strain", "jacobian ratio", "time step",
+                                        "at start"};
+using EventRow = Eigen::Matrix<double, 17, 1>;
+} // namespace
+
+template <int dim>
+void write_hybrid_checkpoint(const std::string& path, const HybridCheckpoint<dim>& c) {
+  write_file<dim>(path, hybrid_format_name, {c.scene, c.method, c.time, c.step}, [&](Writer& w) {
+    put_particles<dim>(w, c.particles);
+    put_fem<dim>(w, c.mesh, "mesh_");
+    const auto& k = c.coupling;
+    w.data("coupling/iface_nodes", k.iface_nodes);
+    w.data("coupling/near_nodes", k.near_nodes);
+    w.data("coupling/forces", k.forces);
+    w.data("coupling/power", k.power);
+    w.data("coupling/node_h", k.node_h);
+    w.data("coupling/node_x_sel", k.node_x_sel);
+    w.data("coupling/particle_x_sel", k.particle_x_sel);
+    w.data("coupling/scalars",
+           std::vector<double>{k.support_sel, k.margin, k.node_support, k.work, k.heat});
+    std::vector<EventRow> log;
+    for (const auto& e : k.log) {
+      const auto at = std::find(criteria.begin(), criteria.end(), e.criterion);
+      EventRow r;
+      r << double(e.element), e.time, double(e.step), double(at - criteria.begin()),
+          double(e.particles), e.mass_before, e.mass_after, e.momentum_before[0],
+          e.momentum_before[1], e.momentum_before[2], e.momentum_after[0], e.momentum_after[1],
+          e.momentum_after[2], e.energy_before, e.energy_after, e.momentum_scale, 0.0;
+      log.push_back(r);
+    }
+    w.data("coupling/log", log);
+  });
+}
+
+template <int dim>
+HybridCheckpoint<dim> read_hybrid_checkpoint(const std::string& path) {
+  HybridCheckpoint<dim> c;
+  const Header h = read_file<dim>(path, hybrid_format_name, "a hybrid checkpoint", [&](Reader& rd) {
+    get_particles<dim>(rd, c.particles);
+    get_fem<dim>(rd, c.mesh, "mesh_");
+    auto& k = c.coupling;
+    using V = Eigen::Matrix<double, dim, 1>;
+    k.iface_nodes = rd.data<int>("coupling/iface_nodes");
+    k.near_nodes = rd.data<int>("coupling/near_nodes");
+    k.forces = rd.data<V>("coupling/forces", long(k.iface_nodes.size()));
+    k.power = rd.data<double>("coupling/power");
+    k.node_h = rd.data<double>("coupling/node_h", long(k.iface_nodes.size()));
+    k.node_x_sel = rd.data<V>("coupling/node_x_sel");
+    k.particle_x_sel = rd.data<V>("coupling/particle_x_sel");
+    const auto scalars = rd.data<double>("coupling/scalars", 5);
+    k.support_sel = scalars[0];
+    k.margin = scalars[1];
+    k.node_support = scalars[2];
+    k.work = scalars[3];
+    k.heat = scalars[4];
+    for (const auto& r : rd.data<EventRow>("coupling/log")) {
+      coupling::ConversionEvent e;
+      const int code = int(r[3]);
+      if (code < 0 || code >= int(criteria.size())) rd.fail("coupling/log has an unknown criterion");
+      e.element = long(r[0]);
+      e.time = r[1];
+      e.step = long(r[2]);
+      e.criterion = criteria[std::size_t(code)];
+      e.particles = int(r[4]);
+      e.mass_before = r[5];
+      e.mass_after = r[6];
+      e.momentum_before = {r[7], r[8], r[9]};
+      e.momentum_after = {r[10], r[11], r[12]};
+      e.energy_before = r[13];
+      e.energy_after = r[14];
+      e.momentum_scale = r[15];
+      k.log.push_back(e);
+    }
   });
   c.scene = h.scene;
   c.method = h.method;
@@ -384,6 +491,11 @@ FemCheckpoint<dim> read_fem_checkpoint(const std::string& path) {
   c.step = h.step;
   return c;
 }
+
+template void write_hybrid_checkpoint<2>(const std::string&, const HybridCheckpoint<2>&);
+template void write_hybrid_checkpoint<3>(const std::string&, const HybridCheckpoint<3>&);
+template HybridCheckpoint<2> read_hybrid_checkpoint<2>(const std::string&);
+template HybridCheckpoint<3> read_hybrid_checkpoint<3>(const std::string&);
 
 template void write_fem_checkpoint<2>(const std::string&, const FemCheckpoint<2>&);
 template void write_fem_checkpoint<3>(const std::string&, const FemCheckpoint<3>&);

@@ -4,11 +4,12 @@
  *        neighbour lists, ghost set, counters), the time and the step, so that a restart continues
  *        bitwise. Written atomically (temporary name, then rename).
  *
- * Layout: attributes `format` ("impact-checkpoint-1"), `scene`, `method`, `dim`, `time_s`, `step`;
+ * Layout: attributes `format` ("impact-checkpoint-2"), `scene`, `method`, `dim`, `time_s`, `step`;
  * groups `particles/`, `rates/`, `lists/` of plain datasets (n x components, row-major).
  */
 #pragma once
 
+#include "coupling/hybrid.h"
 #include "fem/solid.h"
 #include "sph/particle_system.h"
 
@@ -52,5 +53,23 @@ void write_fem_checkpoint(const std::string& path, const FemCheckpoint<dim>& c);
 
 template <int dim>
 FemCheckpoint<dim> read_fem_checkpoint(const std::string& path);
+
+/// A hybrid run: the particle groups as in a particle checkpoint, the mesh's as in an FE one
+/// with "mesh_" before each name, and `coupling/` (format "impact-hybrid-checkpoint-1").
+template <int dim>
+struct HybridCheckpoint {
+  std::string scene, method;
+  double time = 0;
+  long step = 0;
+  sph::Snapshot<dim> particles;
+  fem::FemSnapshot<dim> mesh;
+  coupling::HybridSnapshot<dim> coupling;
+};
+
+template <int dim>
+void write_hybrid_checkpoint(const std::string& path, const HybridCheckpoint<dim>& c);
+
+template <int dim>
+HybridCheckpoint<dim> read_hybrid_checkpoint(const std::string& path);
 
 } // namespace io

@@ -795,11 +795,11 @@ Snapshot<dim> ParticleSystem<dim>::snapshot() const {
 }
 
 template <int dim>
-void ParticleSystem<dim>::restore(const Snapshot<dim>& s) {
-  if (s.particles.n_real != p_.n_real || s.particles.size() != p_.n_real)
+void ParticleSystem<dim>::restore(const Snapshot<dim>& s, bool any_count) {
+  if (s.particles.size() != s.particles.n_real || (!any_count && s.particles.n_real != p_.n_real))
     throw std::invalid_argument("restart: the checkpoint has " + std::to_string(s.particles.size()) +
                                 " particles, the scene " + std::to_string(p_.n_real));
-  if (opt_.asph != !s.particles.H.empty())
+  if (s.particles.n_real > 0 && opt_.asph != !s.particles.H.empty())
     throw std::invalid_argument("restart: the checkpoint and the scene differ in SPH / ASPH");
   p_ = s.particles;
   r_ = s.rates;

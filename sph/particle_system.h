@@ -164,8 +164,9 @@ public:
   Totals<dim> totals() const;
 
   Snapshot<dim> snapshot() const;
-  /// Continue from a snapshot of a system built from the same scene.
-  void restore(const Snapshot<dim>& snap);
+  /// Continue from a snapshot of a system built from the same scene; with `any_count` the
+  /// snapshot may hold more particles than the scene made (a hybrid run's converted elements).
+  void restore(const Snapshot<dim>& snap, bool any_count = false);
 
   const Particles<dim>& particles() const { return p_; }
   const Rates<dim>& rates() const { return r_; }
