@@ -33,6 +33,12 @@ xvfb-run -a pvbatch tests/paraview_penetration.py "$out/plate_penetration_sph/pl
   docs/img/plate_penetration_sph_crater.png -0.002 0.025
 bash bench/penetration.sh "$build" "$out/bench_penetration" > "$out/bench_penetration.md"
 bash bench/hybrid.sh "$build" "$out/bench_hybrid" > "$out/bench_hybrid.md"
+mkdir -p docs/study
+for study in sod taylor penetration; do
+  /usr/bin/python3 bench/study.py "$study" "$build" "$out/study" > /dev/null
+  cp "$out/study/$study.png" "docs/img/study_$study.png"
+  cp "$out/study/$study.md" "$out/study/$study.csv" docs/study/
+done
 
 python3 - "$out" <<'PY'
 import json, re, sys
