@@ -6,6 +6,7 @@
 
 #include "problems/builders.h"
 #include "problems/exact/riemann.h"
+#include "sph/neighbour_search.h"
 
 #include <algorithm>
 #include <cmath>
@@ -203,7 +204,21 @@ Observables noh(const Scene& scene, const sph::Particles<1>& p) {
 }
 
 template <int dim>
+double smallest_pair_distance(const Scene& scene, const sph::Particles<dim>& p) {
+  const double dx = body_spacing(scene.bodies[0]);
+  std::vector<sph::Vec<dim>> x(p.x.begin(), p.x.begin() + long(p.n_real));
+  sph::NeighbourSearch<dim> search;
+  search.build(x, x.size(), dx);
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (int j : search.neighbours(i)) d = std::min(d, (x[i] - x[std::size_t(j)]).norm());
+  return std::min(d, dx) / dx;
+}
+
+template <int dim>
 Observables measure(const Scene& scene, const sph::Particles<dim>& particles) {
+  if (scene.name == "tension_bar")
+    return {{"min_pair_distance_over_spacing", smallest_pair_distance<dim>(scene, particles)}};
   if constexpr (dim == 1)
     if (scene.name == "noh") return noh(scene, particles);
   if constexpr (dim == 1)
@@ -215,6 +230,8 @@ Observables measure(const Scene& scene, const sph::Particles<dim>& particles) {
   return {};
 }
 
+template double smallest_pair_distance<2>(const Scene&, const sph::Particles<2>&);
+template double smallest_pair_distance<3>(const Scene&, const sph::Particles<3>&);
 template Observables measure<1>(const Scene&, const sph::Particles<1>&);
 template Observables measure<2>(const Scene&, const sph::Particles<2>&);
 template Observables measure<3>(const Scene&, const sph::Particles<3>&);

@@ -25,4 +25,10 @@ using Observables = std::vector<std::pair<std::string, double>>;
 template <int dim>
 Observables measure(const Scene& scene, const sph::Particles<dim>& particles);
 
+/// The smallest distance between two real particles over the first body's spacing (at most 1):
+/// pairing and clumping (the tensile instability) show as values well below 1. The tension_bar
+/// scene reports it as min_pair_distance_over_spacing.
+template <int dim>
+double smallest_pair_distance(const Scene& scene, const sph::Particles<dim>& particles);
+
 } // namespace problems

@@ -10,6 +10,7 @@
 #include "apps/simulation.h"
 #include "io/parameters.h"
 #include "problems/builders.h"
+#include "problems/observables.h"
 
 #include <gtest/gtest.h>
 
@@ -33,18 +34,6 @@ problems::Scene scene_of(const std::string& file, const std::vector<std::string>
   return scene;
 }
 
-/// The smallest distance between two real particles, over the first body's spacing.
-double smallest_pair_distance(const sph::Particles<2>& p, double spacing) {
-  sph::NeighbourSearch<2> search;
-  std::vector<sph::Vec<2>> x(p.x.begin(), p.x.begin() + long(p.n_real));
-  search.build(x, x.size(), spacing);
-  double d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < x.size(); ++i)
-    for (int j : search.neighbours(i))
-      d = std::min(d, (x[i] - x[std::size_t(j)]).norm());
-  return d / spacing;
-}
-
 struct Measured {
   io::RunSummary summary;
   double pair_floor;
@@ -58,8 +47,7 @@ Measured run_sph(const problems::Scene& scene) {
   const auto& p = sim.system().particles();
   std::vector<double> rho(p.rho.begin(), p.rho.begin() + long(p.n_real));
   std::sort(rho.begin(), rho.end());
-  const double spacing = problems::body_spacing(scene.bodies[0]);
-  Measured m{sim.summary(), smallest_pair_distance(p, spacing), rho.front(), rho[rho.size() / 2],
+  Measured m{sim.summary(), problems::smallest_pair_distance<2>(scene, p), rho.front(), rho[rho.size() / 2],
              rho.back(),    sim.system().totals().total()};
   std::printf("%s: %ld steps, energy %.2e, momentum %.2e, smallest pair distance %.3f dx, rho %.4g "
               "/ %.4g / %.4g "
@@ -169,4 +157,28 @@ TEST(Stability, LargestStableCourantNumberOnTheTaylorPlate) {
                 reference);
     EXPECT_GT(cfl, reference) << variant; // the default keeps a margin
   }
+}
+
+TEST(Stability, BarInTensionClumpsWithoutTheArtificialStress) {
+  // a bar pulled apart from its middle at 2 x 200 m/s (elastic, ~3 GPa of tension): with
+  // Monaghan's artificial stress (0.3) the particles keep their spacing; without it SPH's tensile
+  // instability pairs them, and the run reports it (summary.json: min_pair_distance_over_spacing).
+  // Measured: 0.96 with, 0.50 without.
+  auto reported = [](const io::RunSummary& s) {
+    for (const auto& [k, v] : s.observables)
+      if (k == "min_pair_distance_over_spacing") return v;
+    ADD_FAILURE() << "no min_pair_distance_over_spacing in the summary";
+    return 0.0;
+  };
+  const auto with = run_sph(scene_of("problems/stability/tension_bar.prm"));
+  const auto without = run_sph(scene_of("problems/stability/tension_bar.prm",
+                                        {"SPH/Artificial stress=0", "Variant=sph_no_art"}));
+  for (const auto* m : {&with, &without}) {
+    EXPECT_EQ(m->summary.status, "completed");
+    EXPECT_LT(m->summary.energy_rel, 1e-3);
+    EXPECT_LT(m->summary.momentum_rel, 1e-12);
+    EXPECT_NEAR(reported(m->summary), m->pair_floor, 1e-12); // the run reports what the test measures
+  }
+  EXPECT_GT(with.pair_floor, 0.8);   // stable
+  EXPECT_LT(without.pair_floor, 0.7); // the instability, detected
 }
