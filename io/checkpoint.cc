@@ -171,6 +171,15 @@ struct Header {
   long step = 0;
 };
 
+/// A checkpoint of any kind takes the header it was read with.
+template <class C>
+void take_header(C& c, const Header& h) {
+  c.scene = h.scene;
+  c.method = h.method;
+  c.time = h.time;
+  c.step = h.step;
+}
+
 /// Write a checkpoint of format `format` through a temporary file and a rename: the header, then
 /// whatever `body(Writer&)` adds.
 template <int dim, class Body>
@@ -341,10 +350,7 @@ Checkpoint<dim> read_checkpoint(const std::string& path) {
   Checkpoint<dim> c;
   const Header h = read_file<dim>(path, format_name, "an impact checkpoint",
                                   [&](Reader& rd) { get_particles<dim>(rd, c.state); });
-  c.scene = h.scene;
-  c.method = h.method;
-  c.time = h.time;
-  c.step = h.step;
+  take_header(c, h);
   return c;
 }
 
@@ -402,10 +408,7 @@ FemCheckpoint<dim> read_fem_checkpoint(const std::string& path) {
   FemCheckpoint<dim> c;
   const Header h = read_file<dim>(path, fem_format_name, "an FE checkpoint",
                                   [&](Reader& rd) { get_fem<dim>(rd, c.state, ""); });
-  c.scene = h.scene;
-  c.method = h.method;
-  c.time = h.time;
-  c.step = h.step;
+  take_header(c, h);
   return c;
 }
 
@@ -485,10 +488,7 @@ HybridCheckpoint<dim> read_hybrid_checkpoint(const std::string& path) {
       k.log.push_back(e);
     }
   });
-  c.scene = h.scene;
-  c.method = h.method;
-  c.time = h.time;
-  c.step = h.step;
+  take_header(c, h);
   return c;
 }
 
