@@ -9,6 +9,7 @@
 #include "io/checkpoint.h"
 #include "io/output.h"
 #include "io/progress.h"
+#include "problems/observables.h"
 
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/grid/grid_generator.h>
@@ -118,6 +119,20 @@ FemSimulation<dim>::FemSimulation(const problems::Scene& scene, std::string effe
 
 template <int dim>
 problems::Observables measure_fem(const problems::Scene& scene, const fem::Solid<dim>& solid) {
+  if (scene.name == "piston") { // the element centres against the two-wave solution
+    std::vector<problems::PistonPoint> points;
+    for (std::size_t c = 0; c < solid.n_cells(); ++c) {
+      if (!solid.alive(c)) continue;
+      double x = 0, u = 0;
+      for (const int k : solid.cell_nodes(c)) {
+        x += solid.positions()[std::size_t(k)][0] / fem::Solid<dim>::nodes_per_cell;
+        u += solid.velocities()[std::size_t(k)][0] / fem::Solid<dim>::nodes_per_cell;
+      }
+      points.push_back({x, u, solid.mean_deviatoric_stress(c)(0, 0) - solid.pressure(c),
+                        solid.cell_mass(c) / solid.density(c)});
+    }
+    return problems::piston(scene, points);
+  }
   // over the nodes that still carry mass (the nodes of converted elements only have none)
   using V = Eigen::Matrix<double, dim, 1>;
   V lo = V::Constant(std::numeric_limits<double>::infinity()), hi = -lo;

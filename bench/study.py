@@ -11,6 +11,8 @@ Studies:
                (a literature reference, not an exact solution)
   sod          the 1D Sod shock tube (SPH, ASPH) at 100 ... 800 particles on the left; error: the
                L1 density error against the exact Riemann solution
+  piston       the copper piston (SPH, ASPH in 1D; FE on a strip) at 150 ... 1200 points; error:
+               the relative L1 stress error against the two-wave solution
   penetration  the plate penetration (SPH, hybrid) at the coarse and the full lattice; error: the
                crater diameter's distance from the experiment's range 2.75-3.45 cm plus L/W's
                relative deviation from 1.39, in quadrature
@@ -57,6 +59,22 @@ def sod_error(s):
     return s["observables"]["l1_density"]
 
 
+def piston_runs():
+    for method in ["sph", "asph", "fem"]:
+        for n in [150, 300, 600, 1200]:
+            if method == "fem":
+                dy = 0.06 / n
+                yield (method, str(n), "problems/verification/piston_fem.prm",
+                       [f"Body 1/Elements={n}, 1", f"Body 1/Size=0.06, {dy}", f"Wall 3/Point=0, {dy}"])
+            else:
+                yield (method, str(n), "problems/verification/piston_sph.prm",
+                       [f"Method={method}", f"Variant={method}", f"Body 1/Particles={n}"])
+
+
+def piston_error(s):
+    return s["observables"]["l1_stress_rel"]
+
+
 def penetration_runs():
     yield "sph", "250 x 10", "problems/plate_penetration/sph_coarse.prm", []
     yield "sph", "500 x 20", "problems/plate_penetration/sph.prm", []
@@ -75,6 +93,7 @@ def penetration_error(s):
 
 STUDIES = {"taylor": (taylor_runs, taylor_error, "RMS relative deviation from EPIC-2 (2.11 x 1.70 cm)"),
            "sod": (sod_runs, sod_error, "L1 density error"),
+           "piston": (piston_runs, piston_error, "relative L1 stress error"),
            "penetration": (penetration_runs, penetration_error, "distance from Table 3's experiment")}
 
 

@@ -5,6 +5,7 @@
 #include "problems/observables.h"
 
 #include "problems/builders.h"
+#include "problems/exact/piston.h"
 #include "problems/exact/riemann.h"
 #include "sph/neighbour_search.h"
 
@@ -203,6 +204,40 @@ Observables noh(const Scene& scene, const sph::Particles<1>& p) {
   });
 }
 
+/**
+ * piston (1D, or a 2D strip in uniaxial strain): the bar moves at -u_p onto a rigid wall at x = 0,
+ * which is the piston of problems/exact/piston.h seen from the piston. Over the points (particles,
+ * or element centres with volume V), with x_m = x + u_p t the distance from the piston's start in
+ * the frame of the material ahead:
+ *   l1_stress_rel   = sum V |sigma_xx - sigma_exact(x_m)| / (|sigma_2| c_1 t A),
+ *   l1_velocity_rel = sum V |(u + u_p) - u_exact(x_m)| / (u_p c_1 t A),
+ * A the cross-section (1 in 1D), c_1 t the length the precursor has crossed.
+ */
+Observables piston(const Scene& scene, const std::vector<PistonPoint>& points) {
+  if (scene.bodies.empty()) return {};
+  const auto& body = scene.bodies[0];
+  const auto& mat = scene.materials[std::size_t(body.material)];
+  const double up = -body.velocity[0], t = scene.end_time;
+  const exact::PistonSolution ex(*mat.eos, mat.density, mat.strength->shear_modulus(),
+                                 mat.strength->yield_stress({0, 0, mat.initial_temperature}), up);
+  double area = 1;
+  for (std::size_t d = 1; d < body.size.size(); ++d) area *= body.size[d];
+  double es = 0, eu = 0;
+  for (const auto& q : points) {
+    double sigma, u;
+    ex.sample(q.x + up * t, t, sigma, u);
+    es += q.volume * std::abs(q.sigma_xx - sigma);
+    eu += q.volume * std::abs(q.u + up - u);
+  }
+  const double length = ex.precursor_speed() * t * area;
+  return {{"l1_stress_rel", es / (std::abs(ex.shocked_stress()) * length)},
+          {"l1_velocity_rel", eu / (up * length)},
+          {"exact_precursor_speed_m_per_s", ex.precursor_speed()},
+          {"exact_hel_stress_Pa", ex.hel_stress()},
+          {"exact_shock_speed_m_per_s", ex.shock_speed()},
+          {"exact_shocked_stress_Pa", ex.shocked_stress()}};
+}
+
 template <int dim>
 double smallest_pair_distance(const Scene& scene, const sph::Particles<dim>& p) {
   const double dx = body_spacing(scene.bodies[0]);
@@ -217,6 +252,13 @@ double smallest_pair_distance(const Scene& scene, const sph::Particles<dim>& p) 
 
 template <int dim>
 Observables measure(const Scene& scene, const sph::Particles<dim>& particles) {
+  if (scene.name == "piston") {
+    std::vector<PistonPoint> points;
+    for (std::size_t i = 0; i < particles.n_real; ++i)
+      points.push_back({particles.x[i][0], particles.v[i][0],
+                        particles.s[i](0, 0) - particles.p[i], particles.m[i] / particles.rho[i]});
+    return piston(scene, points);
+  }
   if (scene.name == "tension_bar")
     return {{"min_pair_distance_over_spacing", smallest_pair_distance<dim>(scene, particles)}};
   if constexpr (dim == 1)

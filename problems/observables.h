@@ -31,4 +31,13 @@ Observables measure(const Scene& scene, const sph::Particles<dim>& particles);
 template <int dim>
 double smallest_pair_distance(const Scene& scene, const sph::Particles<dim>& particles);
 
+/// A point of the piston problem's solution: position and velocity along x, stress sigma_xx,
+/// and the volume it stands for.
+struct PistonPoint {
+  double x, u, sigma_xx, volume;
+};
+/// The piston's L1 errors against the two-wave solution (see observables.cc), for particles and
+/// for FE element centres alike.
+Observables piston(const Scene& scene, const std::vector<PistonPoint>& points);
+
 } // namespace problems

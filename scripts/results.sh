@@ -34,7 +34,7 @@ xvfb-run -a pvbatch tests/paraview_penetration.py "$out/plate_penetration_sph/pl
 bash bench/penetration.sh "$build" "$out/bench_penetration" > "$out/bench_penetration.md"
 bash bench/hybrid.sh "$build" "$out/bench_hybrid" > "$out/bench_hybrid.md"
 mkdir -p docs/study
-for study in sod taylor penetration; do
+for study in sod piston taylor penetration; do
   /usr/bin/python3 bench/study.py "$study" "$build" "$out/study" > /dev/null
   cp "$out/study/$study.png" "docs/img/study_$study.png"
   cp "$out/study/$study.md" "$out/study/$study.csv" docs/study/

@@ -83,3 +83,57 @@ TEST(Sod, SphConvergesAtFirstOrder) {
   expect_falling(st.p, "pressure");
   EXPECT_GT(observed_order(st.n, st.rho), 0.7); // about 1 is the best a shock allows
 }
+
+namespace {
+
+/// The piston's relative L1 errors of stress and velocity at several resolutions; `method` sph or
+/// asph (1D particles) or fem (a strip of N x 1 elements between walls).
+std::pair<std::vector<double>, std::vector<double>> piston_study(const std::string& method,
+                                                                 const std::vector<double>& n) {
+  const std::string file = std::string(IMPACT_SOURCE_DIR) + "/problems/verification/piston_" +
+                           (method == "fem" ? "fem" : "sph") + ".prm";
+  std::vector<double> es, eu;
+  for (double k : n) {
+    const int m = int(k);
+    const std::string dy = std::to_string(0.06 / m);
+    std::vector<std::string> set = method == "fem"
+                                       ? std::vector<std::string>{"Body 1/Elements=" + std::to_string(m) + ", 1",
+                                                                  "Body 1/Size=0.06, " + dy,
+                                                                  "Wall 3/Point=0, " + dy}
+                                       : std::vector<std::string>{"Body 1/Particles=" + std::to_string(m),
+                                                                  "Method=" + method};
+    auto scene = io::read_scene(file, set);
+    scene.quiet = true;
+    scene.write_frames = false;
+    scene.output_dir = (std::filesystem::temp_directory_path() /
+                        ("impact_piston_" + method + "_" + std::to_string(m)))
+                           .string();
+    const auto s = app::run_scene(scene);
+    EXPECT_EQ(s.status, "completed");
+    es.push_back(observable(s, "l1_stress_rel"));
+    eu.push_back(observable(s, "l1_velocity_rel"));
+    std::printf("piston %s N = %4d: L1 stress %.5f, velocity %.5f (relative)\n", method.c_str(), m,
+                es.back(), eu.back());
+  }
+  std::printf("piston %s: observed orders stress %.2f, velocity %.2f\n", method.c_str(),
+              observed_order(n, es), observed_order(n, eu));
+  return {es, eu};
+}
+
+} // namespace
+
+TEST(Piston, ParticlesAndElementsConvergeToTheTwoWaveSolution) {
+  // REFERENCES' copper piston at 20 m/s, 10 us; exact: precursor 4721.8 m/s to 199.1 MPa, plastic
+  // shock 3977 m/s to 741.6 MPa (the material's own Mie-Gruneisen EOS; 4716 m/s and 198.6 MPa with
+  // the linear one). Measured orders: SPH and ASPH 0.37 (1D: H is h), FE 0.67; the artificial
+  // viscosity spreads the plastic shock over a few h, and the precursor's ramp is not sharp, so
+  // the particles stay below first order; asserted: falling, and orders above 0.3 / 0.5.
+  const std::vector<double> n{150, 300, 600, 1200};
+  for (const std::string method : {"sph", "asph", "fem"}) {
+    const auto [es, eu] = piston_study(method, n);
+    expect_falling(es, "stress");
+    expect_falling(eu, "velocity");
+    EXPECT_GT(observed_order(n, es), method == "fem" ? 0.5 : 0.3) << method;
+    EXPECT_LT(es.back(), method == "fem" ? 0.01 : 0.03) << method;
+  }
+}
