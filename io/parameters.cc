@@ -121,6 +121,8 @@ void declare_body(ParameterHandler& ph) {
                    "mesh_file: a Gmsh .msh of quads (2D) or hexahedra (3D), relative to the scene file");
   ph.declare_entry("Mesh scale", "1", Patterns::Double(1e-300), "mesh_file: metres per mesh unit");
   ph.declare_entry("Velocity", "0, 0", doubles(), "initial velocity [m/s]");
+  ph.declare_entry("Radial velocity", "0", Patterns::Double(),
+                   "disc: plus this speed away from the Centre (negative: towards it) [m/s]");
   ph.declare_entry("Specific internal energy", "0", Patterns::Double(), "[J/kg]");
 }
 
@@ -390,6 +392,7 @@ public:
     b.velocity = get_doubles(ph_, "Velocity");
     require_length(sec, "Velocity", b.velocity.size(), dim);
     b.internal_energy = ph_.get_double("Specific internal energy");
+    b.radial_velocity = ph_.get_double("Radial velocity");
     if (b.shape == problems::BodySpec::Shape::block) {
       b.lower_corner = get_doubles(ph_, "Lower corner");
       b.size = get_doubles(ph_, "Size");

@@ -41,6 +41,11 @@ void push(sph::Particles<dim>& out, const sph::Vec<dim>& x, double volume, doubl
   out.resize(i + 1);
   out.x[i] = x;
   for (int d = 0; d < dim; ++d) out.v[i][d] = body.velocity[d];
+  if (body.radial_velocity != 0) {
+    sph::Vec<dim> r = x;
+    for (int d = 0; d < dim; ++d) r[d] -= body.centre[d];
+    if (r.norm() > 0) out.v[i] += body.radial_velocity * r.normalized();
+  }
   out.rho[i] = mat.density;
   out.m[i] = mat.density * volume;
   out.e[i] = body.internal_energy;

@@ -250,8 +250,45 @@ double smallest_pair_distance(const Scene& scene, const sph::Particles<dim>& p) 
   return std::min(d, dx) / dx;
 }
 
+/**
+ * noh_2d: a disc of cold ideal gas (rho0, e = 0) streaming at u0 towards its centre. Exact at time
+ * t (Noh 1987): a shock at r_s = (gamma - 1) / 2 u0 t; inside, rho0 ((gamma + 1) / (gamma - 1))^2
+ * at rest with p = (gamma - 1) rho u0^2 / 2; outside, rho0 (1 + u0 t / r), -u0 radially, p = 0.
+ * Area-weighted L1 errors of density, radial velocity and pressure over the particles within
+ * r_max = R - u0 t - 2 h0 (away from the disc's edge), normalised by that area.
+ */
+Observables noh_2d(const Scene& scene, const sph::Particles<2>& p) {
+  if (scene.bodies.size() != 1) return {};
+  const auto& b = scene.bodies[0];
+  const auto* gas = dynamic_cast<const materials::IdealGas*>(scene.materials[b.material].eos.get());
+  if (!gas) return {};
+  const double g = gas->gamma(), rho0 = scene.materials[b.material].density;
+  const double u0 = -b.radial_velocity, t = scene.end_time;
+  const double shock = 0.5 * (g - 1) * u0 * t, ratio = (g + 1) / (g - 1);
+  const double rho_s = rho0 * ratio * ratio, p_s = (g - 1) * rho_s * 0.5 * u0 * u0;
+  const double r_max = b.radius - u0 * t - 2 * scene.smoothing_factor * b.spacing;
+  double er = 0, eu = 0, ep = 0, area = 0;
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    const sph::Vec<2> d(p.x[i][0] - b.centre[0], p.x[i][1] - b.centre[1]);
+    const double r = d.norm();
+    if (r >= r_max) continue;
+    const double v = r > 0 ? p.v[i].dot(d) / r : 0.0;
+    const double rho = r < shock ? rho_s : rho0 * (1 + u0 * t / r);
+    const double u = r < shock ? 0.0 : -u0, pe = r < shock ? p_s : 0.0;
+    const double vol = p.m[i] / p.rho[i];
+    er += vol * std::abs(p.rho[i] - rho);
+    eu += vol * std::abs(v - u);
+    ep += vol * std::abs(p.p[i] - pe);
+    area += vol;
+  }
+  if (!(area > 0)) return {};
+  return {{"l1_density", er / area}, {"l1_velocity", eu / area}, {"l1_pressure", ep / area}};
+}
+
 template <int dim>
 Observables measure(const Scene& scene, const sph::Particles<dim>& particles) {
+  if constexpr (dim == 2)
+    if (scene.name == "noh_2d") return noh_2d(scene, particles);
   if (scene.name == "piston") {
     std::vector<PistonPoint> points;
     for (std::size_t i = 0; i < particles.n_real; ++i)

@@ -34,6 +34,7 @@ struct BodySpec {
   std::string mesh_file;            ///< FE, mesh_file: a Gmsh .msh (absolute, or relative to the scene)
   double mesh_scale = 1;            ///< FE, mesh_file: its coordinates times this are metres
   std::vector<double> velocity;     ///< initial velocity [m/s]
+  double radial_velocity = 0;       ///< disc: plus this along (x - centre) / |x - centre| [m/s]
   double internal_energy = 0;       ///< initial specific internal energy [J/kg]
   bool meshed = false;              ///< FE mesh (fem, hybrid) or particles (sph, asph, hybrid)
 };

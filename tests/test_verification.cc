@@ -137,3 +137,39 @@ TEST(Piston, ParticlesAndElementsConvergeToTheTwoWaveSolution) {
     EXPECT_LT(es.back(), method == "fem" ? 0.01 : 0.03) << method;
   }
 }
+
+TEST(Noh2d, SphAndAsphErrorsFallWithResolution) {
+  // the cylindrical Noh problem to t = 0.3 (shock at r = 0.1, rho 16 behind it), ring spacings
+  // 0.04 ... 0.014 (700 ... 5800 particles). Measured (SPH, L1 density): 4.68, ..., 0.44 at 0.01
+  // (11300 particles; 0.19 at 0.005); ASPH 4.84, 1.19, 0.40 at 0.04, 0.02, 0.01. The observed
+  // orders (1.8 SPH, 2.0 ASPH here) are above 1 because the coarse runs resolve the shocked disc
+  // (r < 0.1) with only 2.5-7 spacings: not yet the asymptotic range; asserted > 0.7 and falling.
+  const std::vector<double> dx{0.04, 0.028, 0.02, 0.014};
+  std::vector<double> n;
+  for (double d : dx) n.push_back(1 / d);
+  for (const std::string method : {"sph", "asph"}) {
+    std::vector<double> rho, u, p;
+    for (double d : dx) {
+      auto scene = io::read_scene(std::string(IMPACT_SOURCE_DIR) + "/problems/verification/noh2d_sph.prm",
+                                  {"Body 1/Spacing=" + std::to_string(d), "Method=" + method});
+      scene.quiet = true;
+      scene.write_frames = false;
+      scene.output_dir = (std::filesystem::temp_directory_path() /
+                          ("impact_noh2d_" + method + "_" + std::to_string(d)))
+                             .string();
+      const auto s = app::run_scene(scene);
+      EXPECT_EQ(s.status, "completed");
+      rho.push_back(observable(s, "l1_density"));
+      u.push_back(observable(s, "l1_velocity"));
+      p.push_back(observable(s, "l1_pressure"));
+      std::printf("noh 2D %s dx = %.3f: L1 density %.4f, velocity %.4f, pressure %.4f\n",
+                  method.c_str(), d, rho.back(), u.back(), p.back());
+    }
+    std::printf("noh 2D %s: observed orders density %.2f, velocity %.2f, pressure %.2f\n",
+                method.c_str(), observed_order(n, rho), observed_order(n, u), observed_order(n, p));
+    expect_falling(rho, "density");
+    expect_falling(u, "velocity");
+    expect_falling(p, "pressure");
+    EXPECT_GT(observed_order(n, rho), 0.7) << method;
+  }
+}
