@@ -156,14 +156,7 @@ problems::Observables measure_fem(const problems::Scene& scene, const fem::Solid
 template <int dim>
 void FemSimulation<dim>::fill_summary(long steps, double t, double wall_s) {
   const auto now = solid_->totals();
-  summary_.scene = scene_.name;
-  summary_.variant = scene_.variant;
-  summary_.method = problems::to_string(scene_.method);
-  summary_.dim = dim;
-  summary_.steps = steps;
-  summary_.end_time = t;
-  summary_.wall_s = wall_s;
-  summary_.threads = omp_get_max_threads();
+  fill_run(summary_, scene_, dim, steps, t, wall_s);
   summary_.elements = solid_->n_cells();
   summary_.nodes = solid_->n_nodes();
   summary_.element_updates_per_s =

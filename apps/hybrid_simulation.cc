@@ -96,14 +96,7 @@ template <int dim>
 void HybridSimulation<dim>::fill_summary(long steps, double t, double wall_s, double pairs) {
   const auto now = hybrid_->totals();
   auto& s = summary_;
-  s.scene = scene_.name;
-  s.variant = scene_.variant;
-  s.method = problems::to_string(scene_.method);
-  s.dim = dim;
-  s.steps = steps;
-  s.end_time = t;
-  s.wall_s = wall_s;
-  s.threads = omp_get_max_threads();
+  fill_run(s, scene_, dim, steps, t, wall_s);
   s.particles = particles_->n_real();
   s.pair_interactions_per_s = wall_s > 0 ? pairs / wall_s : 0.0;
   s.elements = solid_->n_cells();

@@ -13,12 +13,28 @@
 #include "problems/scene.h"
 #include "sph/particle_system.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
 
 namespace app {
+
+/// What every run's summary starts with: the scene, the method, the steps taken, the time reached,
+/// the wall time and the threads.
+inline void fill_run(io::RunSummary& s, const problems::Scene& scene, int dim, long steps,
+                     double t, double wall_s) {
+  s.scene = scene.name;
+  s.variant = scene.variant;
+  s.method = problems::to_string(scene.method);
+  s.dim = dim;
+  s.steps = steps;
+  s.end_time = t;
+  s.wall_s = wall_s;
+  s.threads = omp_get_max_threads();
+}
 
 /// The relative conservation errors of a run into its summary: mass, momentum against the start's
 /// sum of m |v| (absolute if that is 0), total energy against the start's.

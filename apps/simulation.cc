@@ -39,14 +39,7 @@ Simulation<dim>::Simulation(const problems::Scene& scene, std::string effective_
 template <int dim>
 void Simulation<dim>::fill_summary(long steps, double t, double wall_s, double pairs) {
   const auto now = system_->totals();
-  summary_.scene = scene_.name;
-  summary_.variant = scene_.variant;
-  summary_.method = problems::to_string(scene_.method);
-  summary_.dim = dim;
-  summary_.steps = steps;
-  summary_.end_time = t;
-  summary_.wall_s = wall_s;
-  summary_.threads = omp_get_max_threads();
+  fill_run(summary_, scene_, dim, steps, t, wall_s);
   summary_.particles = system_->n_real();
   summary_.pair_interactions_per_s = wall_s > 0 ? pairs / wall_s : 0.0;
   fill_conservation(summary_, initial_, now);
