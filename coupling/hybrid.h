@@ -113,7 +113,6 @@ class Hybrid {
   /// elements [J], since the start.
   double interface_work() const { return work_; }
   double interface_heat() const { return heat_; }
-  std::size_t interface_points() const { return iface_nodes_.size(); }
 
  private:
   /// The nodes near particles as interface points, at velocity v + dt_predict a (the predicted

@@ -136,7 +136,6 @@ public:
   /// evaluation of the rates (between begin_step() and end_step(), or before add_particles() or
   /// refresh_rates()). Pairs among interface points are not summed: their own solid has them.
   void set_interface(const Particles<dim>& points);
-  std::size_t n_interface() const { return iface_.size(); }
   /// The real particles' force on each interface point [N], from the last evaluation; with the
   /// forces on the particles it sums to zero pair by pair.
   const std::vector<Vec<dim>>& interface_forces() const { return iface_force_; }
