@@ -93,9 +93,7 @@ void Simulation<dim>::run() {
   system_->initialise();
   if (!scene_.restart_file.empty()) {
     const auto c = io::read_checkpoint<dim>(scene_.restart_file);
-    if (c.scene != scene_.name || c.method != problems::to_string(scene_.method))
-      throw io::CheckpointError(scene_.restart_file + ": a checkpoint of " + c.scene + " (" + c.method +
-                                "), not of " + scene_.name + " (" + problems::to_string(scene_.method) + ")");
+    io::expect_checkpoint_of(c, scene_.restart_file, scene_.name, problems::to_string(scene_.method));
     system_->restore(c.state);
     t = c.time;
     step = c.step;

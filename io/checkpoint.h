@@ -24,6 +24,15 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// Throws CheckpointError unless checkpoint `c`, read from `path`, is of this scene and method.
+template <class C>
+void expect_checkpoint_of(const C& c, const std::string& path, const std::string& scene,
+                          const std::string& method) {
+  if (c.scene != scene || c.method != method)
+    throw CheckpointError(path + ": a checkpoint of " + c.scene + " (" + c.method + "), not of " +
+                          scene + " (" + method + ")");
+}
+
 template <int dim>
 struct Checkpoint {
   std::string scene, method;

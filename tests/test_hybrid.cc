@@ -104,7 +104,7 @@ TEST(Hybrid, MeshStrikingParticlesConservesMomentumAndEnergy) {
   EXPECT_LT((end.momentum - start.momentum).norm(), 1e-12 * scale);
   EXPECT_NEAR(end.mass, start.mass, 1e-14 * start.mass);
   // measured 4.1e-6; without the interface heat in the elements it would be ~13 %
-  EXPECT_LT(std::abs(end.total() - start.total()), 1e-4 * start.total());
+  EXPECT_LT(std::abs(end.total() - start.total()), 2e-5 * start.total());
 }
 
 TEST(Hybrid, ElementsPastTheirLimitConvertAndAreLogged) {
