@@ -135,7 +135,7 @@ void ParticleSystem<dim>::add_particles(const Particles<dim>& more) {
 }
 
 template <int dim>
-void ParticleSystem<dim>::limit_tensor(std::size_t i) {
+inline void ParticleSystem<dim>::limit_tensor(std::size_t i) {
   const auto [lo, hi] = limit_smoothing_tensor<dim>(p_.H[i], p_.h[i], opt_.limits);
   h_lo_[i] = lo;
   h_hi_[i] = hi;
@@ -380,11 +380,11 @@ void ParticleSystem<dim>::sum_density(const Smoothing& smoothing) {
   for (long i = 0; i < n; ++i) {
     Vec<dim> grad;
     double hij, w = 0;
-    smoothing.pair(int(i), int(i), Vec<dim>::Zero(), 0.0, grad, hij, &w);
+    smoothing.pair(int(i), int(i), Vec<dim>::Zero(), 0.0, grad, hij, &w, false);
     double sum = p_.m[i] * w;
     for (const int j : search_.neighbours(i)) {
       const Vec<dim> xij = p_.x[i] - p_.x[j];
-      if (smoothing.pair(int(i), j, xij, xij.squaredNorm(), grad, hij, &w)) sum += p_.m[j] * w;
+      if (smoothing.pair(int(i), j, xij, xij.squaredNorm(), grad, hij, &w, false)) sum += p_.m[j] * w;
     }
     rho[i] = sum;
   }
@@ -530,11 +530,11 @@ void ParticleSystem<dim>::pair_terms(const Smoothing& smoothing) {
       PairTerms t{Vec<dim>::Zero(), 0.0, 0.0, 0.0, 0.0, false};
       const Vec<dim> xij = xi - p_.x[j];
       const double r2 = xij.squaredNorm();
-      double hij;
-      t.inside = smoothing.pair(int(i), j, xij, r2, t.grad, hij, need_w ? &t.w : nullptr);
+      double hij = 0;
+      // Monaghan (1992) viscosity, active in approach only: the pair's h only then
+      const double v_dot_x = (vi - p_.v[j]).dot(xij);
+      t.inside = smoothing.pair(int(i), j, xij, r2, t.grad, hij, need_w ? &t.w : nullptr, v_dot_x < 0);
       if (t.inside) {
-        // Monaghan (1992) viscosity, active in approach only
-        const double v_dot_x = (vi - p_.v[j]).dot(xij);
         if (v_dot_x < 0) {
           const double mu = hij * v_dot_x / (r2 + opt_.eta2 * hij * hij);
           const double c_bar = 0.5 * (ci + p_.c[j]);

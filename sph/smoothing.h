@@ -16,6 +16,7 @@
 #include "sph/kernel.h"
 #include "sph/particles.h"
 
+#include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
@@ -28,8 +29,9 @@ template <int dim>
 struct ScalarSmoothing {
   const double* h;
 
+  /// (`need_h` false: the caller does not use hij; the tensor policy then skips computing it.)
   bool pair(int i, int j, const Vec<dim>& xij, double r2, Vec<dim>& grad, double& hij,
-            double* w = nullptr) const {
+            double* w = nullptr, [[maybe_unused]] bool need_h = true) const {
     using K = CubicSpline<dim>;
     hij = 0.5 * (h[i] + h[j]);
     if (r2 >= K::support * K::support * hij * hij) return false;
@@ -63,22 +65,31 @@ struct TensorSmoothing {
   }
 
   /// As ScalarSmoothing::pair; if `w` is given it also receives the symmetrised kernel value.
-  bool pair(int i, int j, const Vec<dim>& xij, double r2, Vec<dim>& grad, double& hij,
-            double* w = nullptr) const {
+  /// The two particles' kernels are evaluated side by side in a 2-wide array, branch-free, in the
+  /// spline's form f = (2 - q)_+^3 / 4 - (1 - q)_+^3, f' = 3 (1 - q)_+^2 - 3/4 (2 - q)_+^2
+  /// ((x)_+ = max(x, 0)): one vector sqrt and one vector division serve both particles.
+  [[gnu::always_inline]] bool pair(int i, int j, const Vec<dim>& xij, double r2, Vec<dim>& grad,
+                                   double& hij, double* w = nullptr, bool need_h = true) const {
     using K = CubicSpline<dim>;
+    using A2 = Eigen::Array2d;
     // with y = G^2 x: |eta|^2 = x . y and G eta = y, one matrix-vector product per particle
     const Vec<dim> yi = G2[i] * xij, yj = G2[j] * xij;
-    const double qi2 = xij.dot(yi), qj2 = xij.dot(yj);
+    const A2 q2(xij.dot(yi), xij.dot(yj));
     constexpr double s2 = K::support * K::support;
-    if (qi2 >= s2 && qj2 >= s2) return false;
-    const double qi = std::sqrt(qi2), qj = std::sqrt(qj2);
-    const double inv_qi = qi > 0 ? 1.0 / qi : 0.0, inv_qj = qj > 0 ? 1.0 / qj : 0.0;
-    const double ci = qi2 < s2 ? det_g[i] * K::df(qi) * inv_qi : 0.0;
-    const double cj = qj2 < s2 ? det_g[j] * K::df(qj) * inv_qj : 0.0;
-    grad = (0.5 * K::sigma()) * (ci * yi + cj * yj);
-    if (w) *w = 0.5 * K::sigma() * (det_g[i] * K::f(qi) + det_g[j] * K::f(qj));
+    if ((q2 >= s2).all()) return false;
+    const A2 q = q2.sqrt();
+    // at q = 0 (x = 0) f' = 0 exactly and y = 0: the floor only keeps 1/q finite
+    const A2 inv_q = q.max(1e-300).inverse();
+    const A2 t2 = (2.0 - q).max(0.0), t1 = (1.0 - q).max(0.0);
+    const A2 det(det_g[i], det_g[j]);
+    const A2 c = det * (3.0 * t1 * t1 - 0.75 * t2 * t2) * inv_q;
+    grad = (0.5 * K::sigma()) * (c[0] * yi + c[1] * yj);
+    if (w) {
+      const A2 f = 0.25 * t2 * t2 * t2 - t1 * t1 * t1;
+      *w = 0.5 * K::sigma() * (det * f).sum();
+    }
     // smoothing length along the pair: r / |G r| for each, averaged
-    hij = (qi > 0 && qj > 0) ? 0.5 * std::sqrt(r2) * (inv_qi + inv_qj) : 1.0 / G[i].norm();
+    if (need_h) hij = r2 > 0 ? 0.5 * std::sqrt(r2) * inv_q.sum() : 1.0 / G[i].norm();
     return true;
   }
 
@@ -103,10 +114,10 @@ struct TensorSmoothing {
  * A rigid spin turns the axes and keeps the eigenvalues; a stretch along an axis of H scales that axis.
  */
 template <int dim>
-MatD<dim> smoothing_tensor_rate(const MatD<dim>& H, const MatD<dim>& L) {
-  const MatD<dim> D = 0.5 * (L + L.transpose());
-  const MatD<dim> W = 0.5 * (L - L.transpose());
-  return 0.5 * (D * H + H * D) + W * H - H * W;
+inline MatD<dim> smoothing_tensor_rate(const MatD<dim>& H, const MatD<dim>& L) {
+  // = M H + (M H)^T with M = D/2 + W = (3 L - L^T) / 4: one matrix product, symmetric exactly
+  const MatD<dim> MH = (0.75 * L - 0.25 * L.transpose()) * H;
+  return MH + MH.transpose();
 }
 
 /**
@@ -140,12 +151,27 @@ struct SmoothingLimits {
   double max_anisotropy = 10; ///< largest / smallest eigenvalue
 };
 
+/// Clamp H's eigenvalues into [lo, hi] by its eigen-decomposition (the rare path of the limits).
+template <int dim>
+[[gnu::noinline]] std::pair<double, double> clamp_eigenvalues(MatD<dim>& H, double lo, double hi) {
+  if constexpr (dim == 1) {
+    H(0, 0) = std::clamp(H(0, 0), lo, hi);
+    return {H(0, 0), H(0, 0)};
+  } else {
+    Eigen::SelfAdjointEigenSolver<MatD<dim>> es;
+    es.computeDirect(H, Eigen::ComputeEigenvectors);
+    Vec<dim> lambda = es.eigenvalues();
+    for (int d = 0; d < dim; ++d) lambda[d] = std::clamp(lambda[d], lo, hi);
+    H = es.eigenvectors() * lambda.asDiagonal() * es.eigenvectors().transpose();
+    return {lambda.minCoeff(), lambda.maxCoeff()};
+  }
+}
+
 /// Clamp H's eigenvalues (symmetrising it first); returns the smallest and largest after clamping.
 template <int dim>
-std::pair<double, double> limit_smoothing_tensor(MatD<dim>& H, double h0, const SmoothingLimits& lim) {
+inline std::pair<double, double> limit_smoothing_tensor(MatD<dim>& H, double h0, const SmoothingLimits& lim) {
   H = 0.5 * (H + H.transpose());
   Vec<dim> lambda;
-  Eigen::SelfAdjointEigenSolver<MatD<dim>> es;
   if constexpr (dim == 1) {
     lambda[0] = H(0, 0);
   } else if constexpr (dim == 2) { // closed form: (a + d)/2 -+ sqrt(((a - d)/2)^2 + b^2)
@@ -153,22 +179,16 @@ std::pair<double, double> limit_smoothing_tensor(MatD<dim>& H, double h0, const 
     const double r = std::sqrt(q * q + H(0, 1) * H(0, 1));
     lambda = Vec<dim>(m - r, m + r);
   } else {
+    Eigen::SelfAdjointEigenSolver<MatD<dim>> es;
     es.computeDirect(H, Eigen::EigenvaluesOnly);
     lambda = es.eigenvalues();
   }
   const double lo = lim.min_factor * h0, hi = lim.max_factor * h0;
-  const double floor = std::min(lambda.maxCoeff(), hi) / lim.max_anisotropy;
-  if (lambda.minCoeff() >= std::max(lo, floor) && lambda.maxCoeff() <= hi)
-    return {lambda.minCoeff(), lambda.maxCoeff()};
-  if constexpr (dim == 1) {
-    H(0, 0) = std::clamp(H(0, 0), lo, hi);
-    return {H(0, 0), H(0, 0)};
-  }
-  es.computeDirect(H, Eigen::ComputeEigenvectors); // only when a limit bites
-  lambda = es.eigenvalues();
-  for (int d = 0; d < dim; ++d) lambda[d] = std::clamp(lambda[d], std::max(lo, floor), hi);
-  H = es.eigenvectors() * lambda.asDiagonal() * es.eigenvectors().transpose();
-  return {lambda.minCoeff(), lambda.maxCoeff()};
+  const double l_min = lambda.minCoeff(), l_max = lambda.maxCoeff();
+  // (the anisotropy test multiplied out: no division on this path, taken almost always)
+  if (l_min >= lo && l_max <= hi && l_min * lim.max_anisotropy >= std::min(l_max, hi)) return {l_min, l_max};
+  const double floor = std::min(l_max, hi) / lim.max_anisotropy;
+  return clamp_eigenvalues<dim>(H, std::max(lo, floor), hi);
 }
 
 } // namespace sph
