@@ -2,43 +2,59 @@
 # @file scripts/results.sh
 # @brief Regenerates the results of the README: runs the Taylor plate scenes, the speed bench and
 #        the ParaView pictures, writes docs/results.md and the README's table between its markers.
-# usage: bash scripts/results.sh [BUILD_DIR]   (after the README's build command)
+# usage: bash scripts/results.sh [BUILD_DIR [STAGE ...]]   (after the README's build command)
+# STAGEs (default: all, in this order): taylor bench_taylor fem penetration bench_penetration
+# bench_hybrid study. The tables are always rebuilt, from what output/results holds: a stage
+# re-runs its own part and leaves the others' outputs as they were.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
+shift || true
+stages=" ${*:-taylor bench_taylor fem penetration bench_penetration bench_hybrid study} "
+want() { [[ "$stages" == *" $1 "* ]]; }
 out=output/results
 mkdir -p "$out" docs/img
 
-for variant in sph sph_fine asph asph_fine asph_ideal fem fem_fine hybrid; do
-  "$build"/impact run problems/taylor_plate/$variant.prm --output "$out/taylor_plate_$variant" --quiet
-done
-xvfb-run -a pvbatch tests/paraview_check.py "$out/taylor_plate_sph/taylor_plate_sph.pvd" \
-  docs/img/taylor_plate_sph.png
-xvfb-run -a pvbatch tests/paraview_ellipses.py "$out/taylor_plate_asph/taylor_plate_asph.pvd" \
-  docs/img/taylor_plate_asph_ellipses.png
-"$build"/impact run problems/taylor_bar_3d/fem.prm --output "$out/taylor_bar_3d_fem" --quiet
-xvfb-run -a pvbatch tests/paraview_mesh.py "$out/taylor_bar_3d_fem/taylor_bar_3d_fem.pvd" docs/img/taylor_bar_3d_fem.png
-xvfb-run -a pvbatch tests/paraview_mesh.py "$out/taylor_plate_fem/taylor_plate_fem.pvd" docs/img/taylor_plate_fem.png
-xvfb-run -a pvbatch tests/paraview_hybrid.py "$out/taylor_plate_hybrid/taylor_plate_hybrid.pvd" docs/img/taylor_plate_hybrid.png
-"$build"/bench_taylor > "$out/bench_taylor.md"
-bash bench/fem.sh "$build" "$out/bench_fem" 2 > "$out/bench_fem.md"
-for variant in sph asph sph_coarse asph_coarse hybrid; do
-  "$build"/impact run problems/plate_penetration/$variant.prm --output "$out/plate_penetration_$variant" --quiet
-done
-xvfb-run -a pvbatch tests/paraview_penetration.py "$out/plate_penetration_sph/plate_penetration_sph.pvd" \
-  docs/img/plate_penetration_sph.png
-xvfb-run -a pvbatch tests/paraview_penetration.py "$out/plate_penetration_asph/plate_penetration_asph.pvd" \
-  docs/img/plate_penetration_asph.png
-xvfb-run -a pvbatch tests/paraview_penetration.py "$out/plate_penetration_sph/plate_penetration_sph.pvd" \
-  docs/img/plate_penetration_sph_crater.png -0.002 0.025
-bash bench/penetration.sh "$build" "$out/bench_penetration" > "$out/bench_penetration.md"
-bash bench/hybrid.sh "$build" "$out/bench_hybrid" > "$out/bench_hybrid.md"
-mkdir -p docs/study
-for study in sod piston taylor penetration; do
-  /usr/bin/python3 bench/study.py "$study" "$build" "$out/study" > /dev/null
-  cp "$out/study/$study.png" "docs/img/study_$study.png"
-  cp "$out/study/$study.md" "$out/study/$study.csv" docs/study/
-done
+if want taylor; then
+  for variant in sph sph_fine asph asph_fine asph_ideal fem fem_fine hybrid; do
+    "$build"/impact run problems/taylor_plate/$variant.prm --output "$out/taylor_plate_$variant" --quiet
+  done
+  xvfb-run -a pvbatch tests/paraview_check.py "$out/taylor_plate_sph/taylor_plate_sph.pvd" \
+    docs/img/taylor_plate_sph.png
+  xvfb-run -a pvbatch tests/paraview_ellipses.py "$out/taylor_plate_asph/taylor_plate_asph.pvd" \
+    docs/img/taylor_plate_asph_ellipses.png
+  xvfb-run -a pvbatch tests/paraview_mesh.py "$out/taylor_plate_fem/taylor_plate_fem.pvd" docs/img/taylor_plate_fem.png
+  xvfb-run -a pvbatch tests/paraview_hybrid.py "$out/taylor_plate_hybrid/taylor_plate_hybrid.pvd" \
+    docs/img/taylor_plate_hybrid.png
+fi
+if want bench_taylor; then "$build"/bench_taylor > "$out/bench_taylor.md"; fi
+if want fem; then
+  "$build"/impact run problems/taylor_bar_3d/fem.prm --output "$out/taylor_bar_3d_fem" --quiet
+  xvfb-run -a pvbatch tests/paraview_mesh.py "$out/taylor_bar_3d_fem/taylor_bar_3d_fem.pvd" \
+    docs/img/taylor_bar_3d_fem.png
+  bash bench/fem.sh "$build" "$out/bench_fem" 2 > "$out/bench_fem.md"
+fi
+if want penetration; then
+  for variant in sph asph sph_coarse asph_coarse hybrid; do
+    "$build"/impact run problems/plate_penetration/$variant.prm --output "$out/plate_penetration_$variant" --quiet
+  done
+  xvfb-run -a pvbatch tests/paraview_penetration.py "$out/plate_penetration_sph/plate_penetration_sph.pvd" \
+    docs/img/plate_penetration_sph.png
+  xvfb-run -a pvbatch tests/paraview_penetration.py "$out/plate_penetration_asph/plate_penetration_asph.pvd" \
+    docs/img/plate_penetration_asph.png
+  xvfb-run -a pvbatch tests/paraview_penetration.py "$out/plate_penetration_sph/plate_penetration_sph.pvd" \
+    docs/img/plate_penetration_sph_crater.png -0.002 0.025
+fi
+if want bench_penetration; then bash bench/penetration.sh "$build" "$out/bench_penetration" > "$out/bench_penetration.md"; fi
+if want bench_hybrid; then bash bench/hybrid.sh "$build" "$out/bench_hybrid" > "$out/bench_hybrid.md"; fi
+if want study; then
+  mkdir -p docs/study
+  for study in sod piston taylor penetration; do
+    /usr/bin/python3 bench/study.py "$study" "$build" "$out/study" > /dev/null
+    cp "$out/study/$study.png" "docs/img/study_$study.png"
+    cp "$out/study/$study.md" "$out/study/$study.csv" docs/study/
+  done
+fi
 
 python3 - "$out" <<'PY'
 import json, re, sys

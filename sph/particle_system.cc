@@ -384,7 +384,8 @@ void ParticleSystem<dim>::sum_density(const Smoothing& smoothing) {
     double sum = p_.m[i] * w;
     for (const int j : search_.neighbours(i)) {
       const Vec<dim> xij = p_.x[i] - p_.x[j];
-      if (smoothing.pair(int(i), j, xij, xij.squaredNorm(), grad, hij, &w, false)) sum += p_.m[j] * w;
+      if (smoothing.pair(int(i), j, xij, xij.squaredNorm(), grad, hij, &w, false))
+        sum += p_.m[j] * w;
     }
     rho[i] = sum;
   }
@@ -533,7 +534,8 @@ void ParticleSystem<dim>::pair_terms(const Smoothing& smoothing) {
       double hij = 0;
       // Monaghan (1992) viscosity, active in approach only: the pair's h only then
       const double v_dot_x = (vi - p_.v[j]).dot(xij);
-      t.inside = smoothing.pair(int(i), j, xij, r2, t.grad, hij, need_w ? &t.w : nullptr, v_dot_x < 0);
+      t.inside =
+          smoothing.pair(int(i), j, xij, r2, t.grad, hij, need_w ? &t.w : nullptr, v_dot_x < 0);
       if (t.inside) {
         if (v_dot_x < 0) {
           const double mu = hij * v_dot_x / (r2 + opt_.eta2 * hij * hij);

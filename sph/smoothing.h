@@ -169,7 +169,8 @@ template <int dim>
 
 /// Clamp H's eigenvalues (symmetrising it first); returns the smallest and largest after clamping.
 template <int dim>
-inline std::pair<double, double> limit_smoothing_tensor(MatD<dim>& H, double h0, const SmoothingLimits& lim) {
+inline std::pair<double, double> limit_smoothing_tensor(MatD<dim>& H, double h0,
+                                                        const SmoothingLimits& lim) {
   H = 0.5 * (H + H.transpose());
   Vec<dim> lambda;
   if constexpr (dim == 1) {
@@ -186,7 +187,8 @@ inline std::pair<double, double> limit_smoothing_tensor(MatD<dim>& H, double h0,
   const double lo = lim.min_factor * h0, hi = lim.max_factor * h0;
   const double l_min = lambda.minCoeff(), l_max = lambda.maxCoeff();
   // (the anisotropy test multiplied out: no division on this path, taken almost always)
-  if (l_min >= lo && l_max <= hi && l_min * lim.max_anisotropy >= std::min(l_max, hi)) return {l_min, l_max};
+  if (l_min >= lo && l_max <= hi && l_min * lim.max_anisotropy >= std::min(l_max, hi))
+    return {l_min, l_max};
   const double floor = std::min(l_max, hi) / lim.max_anisotropy;
   return clamp_eigenvalues<dim>(H, std::max(lo, floor), hi);
 }
