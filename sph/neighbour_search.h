@@ -34,7 +34,14 @@ public:
 
   /// All lists, and setting them (a restart takes them from a checkpoint, for bitwise continuation).
   const std::vector<std::vector<int>>& lists() const { return lists_; }
-  void set_lists(std::vector<std::vector<int>> lists) { lists_ = std::move(lists); }
+  void set_lists(std::vector<std::vector<int>> lists) {
+    lists_ = std::move(lists);
+    rank_.clear(); // their order is the checkpoint's
+  }
+
+  /// Where point j stands in the last build's cell order: every list is sorted by it, so an entry
+  /// is found by bisection. Empty when the lists were set rather than built.
+  const std::vector<std::size_t>& ranks() const { return rank_; }
 
   /// Keep only the entries (i, j) with keep(i, j) (which must be symmetric to keep the lists so).
   template <class Keep>
@@ -57,6 +64,7 @@ private:
   std::vector<Vec<dim>> sorted_x_;                     ///< positions in that order
   std::vector<double> sorted_r_;                       ///< radii in that order
   std::vector<std::size_t> cell_begin_;                ///< first entry of each occupied cell
+  std::vector<std::size_t> rank_;                      ///< position of each point in sorted_
   std::vector<std::vector<int>> lists_;
 };
 

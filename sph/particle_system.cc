@@ -474,6 +474,11 @@ MatD<dim> ParticleSystem<dim>::artificial_stress_of(std::size_t i) const {
   // principal total stresses of the in-plane block; only tension (sigma_a > 0) is opposed
   MatD<dim> sigma = p_.s[i].template topLeftCorner<dim, dim>();
   sigma.diagonal().array() -= p_.p[i];
+  if constexpr (dim == 2) { // no tension: nothing to oppose (both principal stresses clearly < 0)
+    const double m = 0.5 * sigma.trace(), q = 0.5 * (sigma(0, 0) - sigma(1, 1));
+    const double r = std::sqrt(q * q + sigma(0, 1) * sigma(0, 1));
+    if (m + r < -1e-12 * (std::abs(m) + r) || sigma.isZero(0.0)) return MatD<dim>::Zero();
+  }
   Eigen::SelfAdjointEigenSolver<MatD<dim>> es;
   es.computeDirect(sigma);
   MatD<dim> r = MatD<dim>::Zero();
@@ -493,6 +498,37 @@ void ParticleSystem<dim>::build_pair_index() {
   mirror_.assign(list_offset_[n], -1);
   pair_.resize(list_offset_[n]);
   // lists are symmetric among real particles (|x_ij| < max(R_i, R_j)), so j -> i exists
+  auto asymmetric = [](std::size_t i, int j) {
+    return std::logic_error("neighbour lists are not symmetric at particles " + std::to_string(i) +
+                            ", " + std::to_string(j));
+  };
+  const auto& rank = search_.ranks();
+  if (!rank.empty()) {
+    // After a build every list is sorted by the search's cell order (rank). Visiting the particles
+    // in that order, the entries of lower rank of each list come up in the list's own order: a
+    // cursor per list finds every reverse entry, with no search.
+    std::vector<int> by_rank(rank.size(), -1);
+    for (std::size_t i = 0; i < n; ++i) by_rank[rank[i]] = int(i);
+    std::vector<std::size_t> cursor(n, 0);
+    for (const int a : by_rank) {
+      if (a < 0) continue;
+      const auto& list = search_.neighbours(std::size_t(a));
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        const int j = list[k];
+        if (j >= int(n) || rank[std::size_t(j)] < rank[std::size_t(a)]) continue;
+        const auto& back = search_.neighbours(std::size_t(j));
+        std::size_t& c = cursor[std::size_t(j)];
+        while (c < back.size() && back[c] >= int(n)) ++c; // ghosts and interface points
+        if (c == back.size() || back[c] != a) throw asymmetric(std::size_t(a), j);
+        const std::size_t e = list_offset_[std::size_t(a)] + k, f = list_offset_[std::size_t(j)] + c;
+        mirror_[e] = long(f);
+        mirror_[f] = long(e);
+        ++c;
+      }
+    }
+    return;
+  }
+  // lists set from a checkpoint: searched
 #pragma omp parallel for schedule(static)
   for (long li = 0; li < long(n); ++li) {
     const auto& list = search_.neighbours(std::size_t(li));
@@ -501,9 +537,7 @@ void ParticleSystem<dim>::build_pair_index() {
       if (j >= int(n)) continue;
       const auto& back = search_.neighbours(std::size_t(j));
       const auto at = std::find(back.begin(), back.end(), int(li));
-      if (at == back.end())
-        throw std::logic_error("neighbour lists are not symmetric at particles " + std::to_string(li) +
-                               ", " + std::to_string(j));
+      if (at == back.end()) throw asymmetric(std::size_t(li), j);
       mirror_[list_offset_[li] + k] = long(list_offset_[j] + std::size_t(at - back.begin()));
     }
   }
