@@ -15,35 +15,39 @@ want() { [[ "$stages" == *" $1 "* ]]; }
 out=output/results
 mkdir -p "$out" docs/img
 
-if want taylor; then
-  for variant in sph sph_fine asph asph_fine asph_ideal fem fem_fine hybrid; do
-    "$build"/impact run problems/taylor_plate/$variant.prm --output "$out/taylor_plate_$variant" --quiet
+# scenes SCENE VARIANT ...: run problems/SCENE/VARIANT.prm into $out/SCENE_VARIANT
+scenes() {
+  local scene=$1 variant
+  shift
+  for variant in "$@"; do
+    "$build"/impact run problems/$scene/$variant.prm --output "$out/${scene}_$variant" --quiet
   done
-  xvfb-run -a pvbatch tests/paraview_check.py "$out/taylor_plate_sph/taylor_plate_sph.pvd" \
-    docs/img/taylor_plate_sph.png
-  xvfb-run -a pvbatch tests/paraview_ellipses.py "$out/taylor_plate_asph/taylor_plate_asph.pvd" \
-    docs/img/taylor_plate_asph_ellipses.png
-  xvfb-run -a pvbatch tests/paraview_mesh.py "$out/taylor_plate_fem/taylor_plate_fem.pvd" docs/img/taylor_plate_fem.png
-  xvfb-run -a pvbatch tests/paraview_hybrid.py "$out/taylor_plate_hybrid/taylor_plate_hybrid.pvd" \
-    docs/img/taylor_plate_hybrid.png
+}
+# picture SCRIPT RUN IMAGE [ARGS]: tests/SCRIPT.py on the series of $out/RUN into docs/img/IMAGE.png
+picture() {
+  local script=$1 run=$2 image=$3
+  shift 3
+  xvfb-run -a pvbatch tests/$script.py "$out/$run/$run.pvd" docs/img/$image.png "$@"
+}
+
+if want taylor; then
+  scenes taylor_plate sph sph_fine asph asph_fine asph_ideal fem fem_fine hybrid
+  picture paraview_check taylor_plate_sph taylor_plate_sph
+  picture paraview_ellipses taylor_plate_asph taylor_plate_asph_ellipses
+  picture paraview_mesh taylor_plate_fem taylor_plate_fem
+  picture paraview_hybrid taylor_plate_hybrid taylor_plate_hybrid
 fi
 if want bench_taylor; then "$build"/bench_taylor > "$out/bench_taylor.md"; fi
 if want fem; then
-  "$build"/impact run problems/taylor_bar_3d/fem.prm --output "$out/taylor_bar_3d_fem" --quiet
-  xvfb-run -a pvbatch tests/paraview_mesh.py "$out/taylor_bar_3d_fem/taylor_bar_3d_fem.pvd" \
-    docs/img/taylor_bar_3d_fem.png
+  scenes taylor_bar_3d fem
+  picture paraview_mesh taylor_bar_3d_fem taylor_bar_3d_fem
   bash bench/fem.sh "$build" "$out/bench_fem" 2 > "$out/bench_fem.md"
 fi
 if want penetration; then
-  for variant in sph asph sph_coarse asph_coarse hybrid; do
-    "$build"/impact run problems/plate_penetration/$variant.prm --output "$out/plate_penetration_$variant" --quiet
-  done
-  xvfb-run -a pvbatch tests/paraview_penetration.py "$out/plate_penetration_sph/plate_penetration_sph.pvd" \
-    docs/img/plate_penetration_sph.png
-  xvfb-run -a pvbatch tests/paraview_penetration.py "$out/plate_penetration_asph/plate_penetration_asph.pvd" \
-    docs/img/plate_penetration_asph.png
-  xvfb-run -a pvbatch tests/paraview_penetration.py "$out/plate_penetration_sph/plate_penetration_sph.pvd" \
-    docs/img/plate_penetration_sph_crater.png -0.002 0.025
+  scenes plate_penetration sph asph sph_coarse asph_coarse hybrid
+  picture paraview_penetration plate_penetration_sph plate_penetration_sph
+  picture paraview_penetration plate_penetration_asph plate_penetration_asph
+  picture paraview_penetration plate_penetration_sph plate_penetration_sph_crater -0.002 0.025
 fi
 if want bench_penetration; then bash bench/penetration.sh "$build" "$out/bench_penetration" > "$out/bench_penetration.md"; fi
 if want bench_hybrid; then bash bench/hybrid.sh "$build" "$out/bench_hybrid" > "$out/bench_hybrid.md"; fi
