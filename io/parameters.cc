@@ -109,7 +109,7 @@ void declare_body(ParameterHandler& ph) {
   ph.declare_entry("Lower corner", "0, 0", doubles(), "block: corner [m]");
   ph.declare_entry("Size", "1, 1", doubles(), "block: edge lengths [m]");
   ph.declare_entry("Particles", "10, 10", Patterns::List(Patterns::Integer(1, 100000), 1, 3, ","),
-                   "block: particles along each axis");
+                   "block of particles: particles along each axis (a meshed block uses Elements)");
   ph.declare_entry("Centre", "0, 0", doubles(), "disc: centre [m]");
   ph.declare_entry("Radius", "0", Patterns::Double(0), "disc: radius [m]");
   ph.declare_entry("Spacing", "0", Patterns::Double(0), "disc: ring spacing [m]");
@@ -413,13 +413,13 @@ public:
     if (b.shape == problems::BodySpec::Shape::block) {
       b.lower_corner = get_doubles(ph_, "Lower corner");
       b.size = get_doubles(ph_, "Size");
-      b.counts = get_ints(ph_, "Particles");
+      // a meshed block is divided by its Elements (its spacing is theirs); Particles is for lattices
+      b.counts = b.meshed ? b.elements : get_ints(ph_, "Particles");
       require_length(sec, "Lower corner", b.lower_corner.size(), dim);
       require_length(sec, "Size", b.size.size(), dim);
-      require_length(sec, "Particles", b.counts.size(), dim);
+      require_length(sec, b.meshed ? "Elements" : "Particles", b.counts.size(), dim);
       for (double s : b.size)
         if (!(s > 0)) throw ParameterError(file_ + ": " + sec + "/Size must be positive");
-      if (b.meshed) require_length(sec, "Elements", b.elements.size(), dim);
     } else if (b.shape == problems::BodySpec::Shape::mesh_file) {
       if (!b.meshed)
         throw ParameterError(file_ + ": " + sec + "/Shape = mesh_file needs a meshed body (Method = fem or hybrid)");

@@ -158,3 +158,37 @@ TEST(FemScenes, RestartContinuesBitwise) {
   EXPECT_THROW(io::read_checkpoint<2>((dir / "whole" / "checkpoint.h5").string()),
                io::CheckpointError);
 }
+
+// The 2D plane-strain element against the 3D one: the plate one hexahedron thick between two
+// frictionless walls normal to z is in plane strain (problems/taylor_plate/fem_3d_slab.prm, coarse,
+// to 20 us). Measured: heights 0.07 % apart, widths 0.95 % (the 3D plate's z walls are one-sided).
+TEST(FemScenes, PlaneStrainSlabIn3DRunsLikeThe2DPlate) {
+  const std::string src = std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_plate/";
+  auto run = [](const std::string& file, const std::string& out, const std::vector<std::string>& set) {
+    auto scene = io::read_scene(file, set);
+    scene.output_dir = (dir / out).string();
+    scene.quiet = true;
+    scene.write_frames = false;
+    return app::run_scene(scene);
+  };
+  const auto plate = run(src + "fem.prm", "plate2d", {"Time/End time=2e-5", "Body 1/Elements=10, 30"});
+  const auto slab = run(src + "fem_3d_slab.prm", "slab3d",
+                        {"Time/End time=2e-5", "Body 1/Elements=10, 30, 1",
+                         "Body 1/Size=0.0076, 0.02546, 0.00076", "Wall 3/Point=0, 0, 0.00076"});
+  ASSERT_EQ(plate.status, "completed");
+  ASSERT_EQ(slab.status, "completed");
+  EXPECT_EQ(slab.elements, 300u);
+  auto get = [](const io::RunSummary& s, const std::string& key) {
+    for (const auto& [k, v] : s.observables)
+      if (k == key) return v;
+    ADD_FAILURE() << "no observable " << key;
+    return 0.0;
+  };
+  const double h2 = get(plate, "final_height_m"), h3 = get(slab, "final_height_m");
+  const double w2 = get(plate, "final_width_m"), w3 = get(slab, "final_width_m");
+  EXPECT_LT(h2, 0.02546 - 1e-3); // it deformed
+  EXPECT_LT(w2, 0.0076 * 2.5);
+  EXPECT_GT(w2, 0.0076 * 1.5);
+  EXPECT_NEAR(h3, h2, 3e-3 * h2);
+  EXPECT_NEAR(w3, w2, 2e-2 * w2);
+}
