@@ -39,8 +39,9 @@ public:
     rank_.clear(); // their order is the checkpoint's
   }
 
-  /// Where point j stands in the last build's cell order: every list is sorted by it, so an entry
-  /// is found by bisection. Empty when the lists were set rather than built.
+  /// Where point j stands in the last build's cell order: every list is sorted by it, so the
+  /// reverse entries of all pairs come out of one pass (ParticleSystem::build_pair_index). Empty
+  /// when the lists were set rather than built.
   const std::vector<std::size_t>& ranks() const { return rank_; }
 
   /// Keep only the entries (i, j) with keep(i, j) (which must be symmetric to keep the lists so).
