@@ -528,7 +528,9 @@ void ParticleSystem<dim>::build_pair_index() {
     }
     return;
   }
-  // lists set from a checkpoint: searched
+  // lists set from a checkpoint: searched (an exception may not leave the parallel loop: the first
+  // pair without its reverse is kept and reported after it)
+  long bad_i = -1, bad_j = -1;
 #pragma omp parallel for schedule(static)
   for (long li = 0; li < long(n); ++li) {
     const auto& list = search_.neighbours(std::size_t(li));
@@ -537,10 +539,15 @@ void ParticleSystem<dim>::build_pair_index() {
       if (j >= int(n)) continue;
       const auto& back = search_.neighbours(std::size_t(j));
       const auto at = std::find(back.begin(), back.end(), int(li));
-      if (at == back.end()) throw asymmetric(std::size_t(li), j);
+      if (at == back.end()) {
+#pragma omp critical(asymmetric_lists)
+        if (bad_i < 0 || li < bad_i) bad_i = li, bad_j = j;
+        continue;
+      }
       mirror_[list_offset_[li] + k] = long(list_offset_[j] + std::size_t(at - back.begin()));
     }
   }
+  if (bad_i >= 0) throw asymmetric(std::size_t(bad_i), int(bad_j));
 }
 
 template <int dim>

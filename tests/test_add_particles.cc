@@ -8,7 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 namespace {
 
@@ -77,4 +80,33 @@ TEST(AddParticles, UnknownMaterialIsRefused) {
   bad.material[1] = 7;
   EXPECT_THROW(sys.add_particles(bad), std::invalid_argument);
   EXPECT_EQ(sys.n_real(), all.size()); // nothing was added
+}
+
+// A snapshot's lists must be symmetric: one whose list lost a reverse entry is refused, naming the
+// pair; the intact snapshot restores and runs on bitwise like the system it came from.
+TEST(Restore, ListsWithoutAReverseEntryAreRefusedByName) {
+  const auto sc = test_scenes::two_blocks(0.3);
+  sph::ParticleSystem<2> sys(sc.materials, sc.sph, {}, problems::build_particles<2>(sc));
+  sys.initialise();
+  run(sys, 20);
+  auto snap = sys.snapshot();
+  sph::ParticleSystem<2> same(sc.materials, sc.sph, {}, problems::build_particles<2>(sc));
+  same.restore(snap);
+  expect_same(run(same, 20), run(sys, 20));
+
+  // drop particle 0 from the list of its first neighbour j: 0 still lists j
+  auto& list0 = snap.lists.at(0);
+  ASSERT_FALSE(list0.empty());
+  const int j = list0.front();
+  auto& back = snap.lists.at(std::size_t(j));
+  back.erase(std::find(back.begin(), back.end(), 0));
+  sph::ParticleSystem<2> broken(sc.materials, sc.sph, {}, problems::build_particles<2>(sc));
+  try {
+    broken.restore(snap);
+    FAIL() << "asymmetric lists were accepted";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not symmetric at particles 0, " + std::to_string(j)),
+              std::string::npos)
+        << e.what();
+  }
 }
