@@ -31,7 +31,7 @@ void NeighbourSearch<dim>::build(const std::vector<Vec<dim>>& x, std::size_t n_q
                                  const std::vector<double>& radii) {
   const std::size_t n = x.size();
   lists_.resize(n_query);
-  rank_.clear();
+  rank_.assign(n, 0);
   if (n == 0) return;
   double radius = 0;
   for (double r : radii) radius = std::max(radius, r);
@@ -71,7 +71,6 @@ void NeighbourSearch<dim>::build(const std::vector<Vec<dim>>& x, std::size_t n_q
   // positions in sorted order, so a row of cells is read contiguously
   sorted_x_.resize(n);
   sorted_r_.resize(n);
-  rank_.assign(n, 0);
   std::vector<std::size_t>& position = rank_;
   for (std::size_t k = 0; k < n; ++k) {
     sorted_x_[k] = x[sorted_[k].second];

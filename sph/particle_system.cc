@@ -474,10 +474,9 @@ MatD<dim> ParticleSystem<dim>::artificial_stress_of(std::size_t i) const {
   // principal total stresses of the in-plane block; only tension (sigma_a > 0) is opposed
   MatD<dim> sigma = p_.s[i].template topLeftCorner<dim, dim>();
   sigma.diagonal().array() -= p_.p[i];
-  if constexpr (dim == 2) { // no tension: nothing to oppose (both principal stresses clearly < 0)
-    const double m = 0.5 * sigma.trace(), q = 0.5 * (sigma(0, 0) - sigma(1, 1));
-    const double r = std::sqrt(q * q + sigma(0, 1) * sigma(0, 1));
-    if (m + r < -1e-12 * (std::abs(m) + r) || sigma.isZero(0.0)) return MatD<dim>::Zero();
+  if constexpr (dim <= 2) { // no tension: nothing to oppose (every principal stress clearly < 0)
+    const auto [lo, hi] = eigenvalue_range<dim>(sigma);
+    if (hi < -1e-12 * (std::abs(lo) + std::abs(hi)) || sigma.isZero(0.0)) return MatD<dim>::Zero();
   }
   Eigen::SelfAdjointEigenSolver<MatD<dim>> es;
   es.computeDirect(sigma);

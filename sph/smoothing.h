@@ -151,6 +151,23 @@ struct SmoothingLimits {
   double max_anisotropy = 10; ///< largest / smallest eigenvalue
 };
 
+/// The smallest and largest eigenvalue of a symmetric matrix: closed form in 1D and 2D
+/// ((a + d)/2 -+ sqrt(((a - d)/2)^2 + b^2)), Eigen's direct solver in 3D.
+template <int dim>
+inline std::pair<double, double> eigenvalue_range(const MatD<dim>& M) {
+  if constexpr (dim == 1) {
+    return {M(0, 0), M(0, 0)};
+  } else if constexpr (dim == 2) {
+    const double m = 0.5 * (M(0, 0) + M(1, 1)), q = 0.5 * (M(0, 0) - M(1, 1));
+    const double r = std::sqrt(q * q + M(0, 1) * M(0, 1));
+    return {m - r, m + r};
+  } else {
+    Eigen::SelfAdjointEigenSolver<MatD<dim>> es;
+    es.computeDirect(M, Eigen::EigenvaluesOnly);
+    return {es.eigenvalues().minCoeff(), es.eigenvalues().maxCoeff()};
+  }
+}
+
 /// Clamp H's eigenvalues into [lo, hi] by its eigen-decomposition (the rare path of the limits).
 template <int dim>
 [[gnu::noinline]] std::pair<double, double> clamp_eigenvalues(MatD<dim>& H, double lo, double hi) {
@@ -172,20 +189,8 @@ template <int dim>
 inline std::pair<double, double> limit_smoothing_tensor(MatD<dim>& H, double h0,
                                                         const SmoothingLimits& lim) {
   H = 0.5 * (H + H.transpose());
-  Vec<dim> lambda;
-  if constexpr (dim == 1) {
-    lambda[0] = H(0, 0);
-  } else if constexpr (dim == 2) { // closed form: (a + d)/2 -+ sqrt(((a - d)/2)^2 + b^2)
-    const double m = 0.5 * (H(0, 0) + H(1, 1)), q = 0.5 * (H(0, 0) - H(1, 1));
-    const double r = std::sqrt(q * q + H(0, 1) * H(0, 1));
-    lambda = Vec<dim>(m - r, m + r);
-  } else {
-    Eigen::SelfAdjointEigenSolver<MatD<dim>> es;
-    es.computeDirect(H, Eigen::EigenvaluesOnly);
-    lambda = es.eigenvalues();
-  }
+  const auto [l_min, l_max] = eigenvalue_range<dim>(H);
   const double lo = lim.min_factor * h0, hi = lim.max_factor * h0;
-  const double l_min = lambda.minCoeff(), l_max = lambda.maxCoeff();
   // (the anisotropy test multiplied out: no division on this path, taken almost always)
   if (l_min >= lo && l_max <= hi && l_min * lim.max_anisotropy >= std::min(l_max, hi))
     return {l_min, l_max};

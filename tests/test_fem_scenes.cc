@@ -161,7 +161,8 @@ TEST(FemScenes, RestartContinuesBitwise) {
 
 // The 2D plane-strain element against the 3D one: the plate one hexahedron thick between two
 // frictionless walls normal to z is in plane strain (problems/taylor_plate/fem_3d_slab.prm, coarse,
-// to 20 us). Measured: heights 0.07 % apart, widths 0.95 % (the 3D plate's z walls are one-sided).
+// to 20 us). Measured: heights 0.07 % apart, widths 0.95 % (the 3D plate's z walls are one-sided);
+// with its z faces free the width is 28 % smaller.
 TEST(FemScenes, PlaneStrainSlabIn3DRunsLikeThe2DPlate) {
   const std::string src = std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_plate/";
   auto run = [](const std::string& file, const std::string& out, const std::vector<std::string>& set) {
@@ -189,6 +190,6 @@ TEST(FemScenes, PlaneStrainSlabIn3DRunsLikeThe2DPlate) {
   EXPECT_LT(h2, 0.02546 - 1e-3); // it deformed
   EXPECT_LT(w2, 0.0076 * 2.5);
   EXPECT_GT(w2, 0.0076 * 1.5);
-  EXPECT_NEAR(h3, h2, 3e-3 * h2);
-  EXPECT_NEAR(w3, w2, 2e-2 * w2);
+  EXPECT_NEAR(h3, h2, 2e-3 * h2);
+  EXPECT_NEAR(w3, w2, 1.5e-2 * w2);
 }
