@@ -5,7 +5,7 @@
  *        extra cost goes. Prints figures; decides nothing.
  *
  * usage: bench_taylor [REPEATS [SPH.prm ASPH.prm]]   (default: 3, problems/taylor_plate/{sph,asph}.prm)
- * Each figure is the fastest of REPEATS runs.
+ * Each figure is the fastest of REPEATS rounds (each round runs all four in turn).
  */
 #include "apps/simulation.h"
 #include "io/parameters.h"
@@ -18,6 +18,8 @@
 #include <map>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <vector>
 
 namespace {
 
@@ -33,21 +35,16 @@ struct Measured {
   sph::StageTimes stages;
 };
 
-/// The fastest of `repeats` runs: this machine is a VM whose neighbours add +-40 % noise.
-Measured run(const std::string& file, int threads, int repeats) {
-  Measured best;
-  for (int k = 0; k < repeats; ++k) {
-    auto scene = io::read_scene(file);
-    scene.threads = threads;
-    scene.quiet = true;
-    scene.write_frames = false;
-    scene.output_dir = (std::filesystem::temp_directory_path() / ("impact_bench_" + scene.variant)).string();
-    app::Simulation<2> sim(scene);
-    sim.run();
-    if (k == 0 || sim.summary().wall_s < best.summary.wall_s)
-      best = {sim.summary(), sim.system().stage_times()};
-  }
-  return best;
+/// One run of a scene with `threads` threads, no frames written.
+Measured run(const std::string& file, int threads) {
+  auto scene = io::read_scene(file);
+  scene.threads = threads;
+  scene.quiet = true;
+  scene.write_frames = false;
+  scene.output_dir = (std::filesystem::temp_directory_path() / ("impact_bench_" + scene.variant)).string();
+  app::Simulation<2> sim(scene);
+  sim.run();
+  return {sim.summary(), sim.system().stage_times()};
 }
 
 } // namespace
@@ -62,13 +59,21 @@ int main(int argc, char** argv) {
               machine().c_str(), std::thread::hardware_concurrency(), repeats);
   std::printf("| method | threads | particles | steps | wall (s) | particle-steps/s | pair interactions/s "
               "| paper Table 2 (s) | speed-up |\n|---|---|---|---|---|---|---|---|---|\n");
+  const std::vector<std::tuple<std::string, std::string, double>> methods{
+      {"SPH", sph_file, 712.5}, {"ASPH", asph_file, 2765.9}};
+  // The fastest of `repeats` rounds, each round running every method and thread count in turn: this
+  // machine is a VM whose neighbours add +-40 % noise, which then falls on all of them alike.
   std::map<std::pair<std::string, int>, Measured> m;
-  for (const auto& [method, file, paper] :
-       {std::tuple{std::string("SPH"), sph_file, 712.5}, std::tuple{std::string("ASPH"), asph_file, 2765.9}})
+  for (int k = 0; k < repeats; ++k)
+    for (const auto& [method, file, paper] : methods)
+      for (int threads : {1, 2}) {
+        const auto r = run(file, threads);
+        auto [at, fresh] = m.try_emplace({method, threads}, r);
+        if (!fresh && r.summary.wall_s < at->second.summary.wall_s) at->second = r;
+      }
+  for (const auto& [method, file, paper] : methods)
     for (int threads : {1, 2}) {
-      const auto r = run(file, threads, repeats);
-      m[{method, threads}] = r;
-      const auto& s = r.summary;
+      const auto& s = m[{method, threads}].summary;
       std::printf("| %s | %d | %zu | %ld | %.3f | %.3g | %.3g | %.1f | %.0fx |\n", method.c_str(), threads,
                   s.particles, s.steps, s.wall_s, double(s.particles) * double(s.steps) / s.wall_s,
                   s.pair_interactions_per_s, paper, paper / s.wall_s);
@@ -97,5 +102,18 @@ int main(int argc, char** argv) {
   row("G-field smoothing (every 2 steps)", stage_extra(a.stages.g_smoothing, b.stages.g_smoothing));
   row("integration per step (H update, eigenvalue limits)", stage_extra(a.stages.integrate, b.stages.integrate));
   row("EOS per step", stage_extra(a.stages.eos, b.stages.eos));
+
+  // The same stages per step: what an ASPH step costs beside an SPH step
+  std::printf("\n| stage, 1 thread | SPH (us/step) | ASPH (us/step) |\n|---|---|---|\n");
+  auto per_step = [&](const char* what, double sa, double sb) {
+    std::printf("| %s | %.1f | %.1f |\n", what, 1e6 * sb / nb, 1e6 * sa / na);
+  };
+  per_step("pair loop", a.stages.pairs, b.stages.pairs);
+  per_step("integration", a.stages.integrate, b.stages.integrate);
+  per_step("EOS", a.stages.eos, b.stages.eos);
+  per_step("neighbour lists", a.stages.neighbours, b.stages.neighbours);
+  per_step("G-field smoothing", a.stages.g_smoothing, b.stages.g_smoothing);
+  per_step("all stages", a.stages.total(), b.stages.total());
+  per_step("wall (with the time step, output, set-up)", a.summary.wall_s, b.summary.wall_s);
   return 0;
 }

@@ -210,6 +210,9 @@ void declare_all(ParameterHandler& ph, const Counts& n) {
                    "density stops at the particle's own kernel share m W(0, h)), in units as above");
   ph.declare_entry("Maximum anisotropy", "10", Patterns::Double(1, 1e3),
                    "ASPH: largest / smallest eigenvalue of H");
+  ph.declare_entry("Neighbour skin", "0.1", Patterns::Double(0, 2),
+                   "Verlet skin of the neighbour lists, a fraction of the kernel support: the lists are "
+                   "kept until a pair could have crossed it (0: rebuilt every step)");
   ph.leave_subsection();
   for (int k = 1; k <= n.materials; ++k) {
     ph.enter_subsection("Material " + std::to_string(k));
@@ -570,6 +573,7 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   sc.sph.limits.min_factor = ph.get_double("Minimum smoothing length factor");
   sc.sph.limits.max_factor = ph.get_double("Maximum smoothing length factor");
   sc.sph.limits.max_anisotropy = ph.get_double("Maximum anisotropy");
+  sc.sph.neighbour_skin = ph.get_double("Neighbour skin");
   ph.leave_subsection();
 
   ph.enter_subsection("FEM");

@@ -23,6 +23,7 @@ std::string to_json(const RunSummary& s) {
               {"threads", s.threads},
               {"particles", s.particles},
               {"pair_interactions_per_s", s.pair_interactions_per_s}};
+  if (s.particles > 0) j["run"]["neighbour_list_builds"] = s.list_builds;
   if (s.elements > 0) {
     j["run"]["elements"] = s.elements;
     j["run"]["nodes"] = s.nodes;

@@ -18,6 +18,7 @@ struct RunSummary {
   int threads = 1;
   std::size_t particles = 0;
   double pair_interactions_per_s = 0;
+  long list_builds = 0; ///< particle scenes: neighbour-list builds (Verlet lists kept between)
   std::size_t elements = 0, nodes = 0; ///< FE scenes
   double element_updates_per_s = 0;
   double mass_rel = 0, momentum_rel = 0, energy_rel = 0;

@@ -24,6 +24,22 @@ std::uint64_t key_of(const std::array<std::int64_t, dim>& c) {
   for (int d = 0; d < dim; ++d) k = (k << bits) | static_cast<std::uint64_t>(c[d]);
   return k;
 }
+
+/// Sorts `v` by insertion, unless that takes more than `budget` moves: then returns false, with
+/// `v` a permutation of what it was.
+bool insertion_sort(std::vector<std::pair<std::uint64_t, int>>& v, std::size_t budget) {
+  std::size_t moves = 0;
+  for (std::size_t k = 1; k < v.size(); ++k) {
+    if (!(v[k] < v[k - 1])) continue;
+    const auto item = v[k];
+    std::size_t m = k;
+    for (; m > 0 && item < v[m - 1]; --m) v[m] = v[m - 1];
+    v[m] = item;
+    moves += k - m;
+    if (moves > budget) return false;
+  }
+  return true;
+}
 } // namespace
 
 template <int dim>
@@ -51,7 +67,14 @@ void NeighbourSearch<dim>::build(const std::vector<Vec<dim>>& x, std::size_t n_q
   const std::int64_t reach_max = std::int64_t(std::ceil(radius * inv));
 
   std::vector<std::array<std::int64_t, dim>> cell(n);
-  sorted_.resize(n);
+  // The particles move little between builds: the last build's order, given the new keys, is
+  // nearly sorted, and an insertion sort finishes it in a few passes' time; a full sort otherwise
+  // (or when that takes too many moves). Either gives the one order by (key, index).
+  const bool warm = sorted_.size() == n;
+  if (!warm) {
+    sorted_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) sorted_[i].second = int(i);
+  }
   for (std::size_t i = 0; i < n; ++i) {
     for (int d = 0; d < dim; ++d) {
       const double c = std::floor((x[i][d] - lo[d]) * inv);
@@ -64,9 +87,9 @@ void NeighbourSearch<dim>::build(const std::vector<Vec<dim>>& x, std::size_t n_q
       }
       cell[i][d] = static_cast<std::int64_t>(c) + reach_max; // the cells below stay >= 0
     }
-    sorted_[i] = {key_of<dim>(cell[i]), static_cast<int>(i)};
   }
-  std::sort(sorted_.begin(), sorted_.end());
+  for (auto& [key, i] : sorted_) key = key_of<dim>(cell[std::size_t(i)]);
+  if (!warm || !insertion_sort(sorted_, 8 * n)) std::sort(sorted_.begin(), sorted_.end());
 
   // positions in sorted order, so a row of cells is read contiguously
   sorted_x_.resize(n);

@@ -240,6 +240,8 @@ bool ParticleSystem<dim>::lists_valid() const {
     d2 = std::max(d2, (iface_.x[k] - iface_x_at_build_[k]).squaredNorm());
   // A pair left out had r >= max(R_i, R_j) at the build and can have closed by twice the largest
   // displacement since; it still lies outside both supports while 2 h_k + 2 d_max <= R_k for all k.
+  // (Measured: bounding the closing by the displacements' spread about their common centre instead
+  // builds as often in the Taylor plate and the penetration, whose bodies stop or split at once.)
   const double closing = 2.0 * std::sqrt(d2);
   constexpr double S = CubicSpline<dim>::support;
   for (std::size_t i = 0; i < p_.n_real; ++i)
@@ -350,6 +352,7 @@ void ParticleSystem<dim>::update_neighbours() {
     for (std::size_t g = first; g < p_.size(); ++g)
       list_radius_[g] = Kernel::support * p_.h[g] * (1.0 + opt_.neighbour_skin);
     search_.build(p_.x, p_.n_real, list_radius_);
+    ++list_builds_;
     // ASPH with H evolved by the flow: keep the pairs inside either inflated ellipse (ghosts carry
     // mirrored H). The ideal-H blend moves H every step, which would rebuild every step: circles.
     if (prune_to_ellipses()) {

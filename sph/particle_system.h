@@ -178,6 +178,9 @@ public:
   std::size_t n_ghost() const { return p_.size() - p_.n_real; }
   /// Pair interactions (ordered pairs inside the kernel support) of the last evaluation.
   std::size_t pair_interactions() const { return pair_interactions_; }
+  /// Neighbour-list builds since the start (or the restart) of this run (Verlet lists are kept
+  /// between builds).
+  long list_builds() const { return list_builds_; }
   const StageTimes& stage_times() const { return times_; }
 
 private:
@@ -254,6 +257,7 @@ private:
   std::vector<long> mirror_;             ///< entry of j -> i for entry i -> j (-1: j is a ghost)
   std::vector<PairTerms> pair_;
   long steps_ = 0;
+  long list_builds_ = 0;
   bool smooth_due_ = false;           ///< ASPH: this step smooths the G field
   std::vector<MatD<dim>> g_smoothed_; ///< ASPH: the smoothed G, summed in the pair loop
   StageTimes times_;

@@ -1,6 +1,7 @@
 /**
  * @file tests/test_neighbours.cc
- * @brief The cell-list search finds exactly the brute-force neighbour sets on random clouds.
+ * @brief The cell-list search finds exactly the brute-force neighbour sets on random clouds, and a
+ *        rebuild after the particles moved finds what a fresh search does.
  */
 #include "sph/neighbour_search.h"
 
@@ -64,4 +65,31 @@ TEST(NeighbourSearch, FarAwayParticleIsReported) {
   std::vector<sph::Vec<2>> x = {{0, 0}, {0.1, 0}, {1e9, 0}};
   sph::NeighbourSearch<2> search;
   EXPECT_THROW(search.build(x, 3, 1e-3), std::runtime_error);
+}
+
+TEST(NeighbourSearch, RebuildAfterMovesEqualsAFreshSearch) {
+  // a rebuild starts from the last build's cell order (an insertion sort when the particles moved
+  // little, a full sort when they moved much): its lists must be a fresh search's, in the same order
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::size_t n = 2000, n_query = 1800;
+  std::vector<sph::Vec<2>> x(n);
+  for (auto& p : x) p = {u(rng), u(rng)};
+  const std::vector<double> radius(n, 0.08);
+  sph::NeighbourSearch<2> warm;
+  warm.build(x, n_query, radius);
+  for (const double step : {0.01, 0.01, 1.0}) { // small moves twice, then a scramble
+    for (auto& p : x) p += step * sph::Vec<2>(u(rng), u(rng));
+    warm.build(x, n_query, radius);
+    sph::NeighbourSearch<2> fresh;
+    fresh.build(x, n_query, radius);
+    ASSERT_EQ(warm.lists(), fresh.lists()) << "after moves of up to " << step;
+    EXPECT_EQ(warm.ranks(), fresh.ranks());
+    const auto truth = sph::brute_force_neighbours<2>(x, n_query, radius);
+    for (std::size_t i = 0; i < n_query; ++i) {
+      auto got = warm.neighbours(i);
+      std::sort(got.begin(), got.end());
+      ASSERT_EQ(got, truth[i]) << "particle " << i << " after moves of up to " << step;
+    }
+  }
 }
