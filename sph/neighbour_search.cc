@@ -45,6 +45,21 @@ bool insertion_sort(std::vector<std::pair<std::uint64_t, int>>& v, std::size_t b
 template <int dim>
 void NeighbourSearch<dim>::build(const std::vector<Vec<dim>>& x, std::size_t n_query,
                                  const std::vector<double>& radii) {
+  search(x, n_query, radii, nullptr, 0.0);
+}
+
+template <int dim>
+void NeighbourSearch<dim>::build(const std::vector<Vec<dim>>& x, std::size_t n_query,
+                                 const std::vector<double>& radii, const std::vector<MatD<dim>>& G,
+                                 double reach2) {
+  if (G.size() != x.size())
+    throw std::invalid_argument("neighbour search: one G per point is needed for the ellipse test");
+  search(x, n_query, radii, G.data(), reach2);
+}
+
+template <int dim>
+void NeighbourSearch<dim>::search(const std::vector<Vec<dim>>& x, std::size_t n_query,
+                                  const std::vector<double>& radii, const MatD<dim>* G, double reach2) {
   const std::size_t n = x.size();
   lists_.resize(n_query);
   rank_.assign(n, 0);
@@ -154,10 +169,13 @@ void NeighbourSearch<dim>::build(const std::vector<Vec<dim>>& x, std::size_t n_q
         if (list) list->clear();
         for (const auto& [b, e] : runs)
           for (std::size_t k = b; k < e; ++k) {
-            const double d2 = (xi - sorted_x_[k]).squaredNorm();
+            const Vec<dim> xij = xi - sorted_x_[k];
+            const double d2 = xij.squaredNorm();
             if (k == a || !(d2 < ri * ri)) continue;
-            if (list) list->push_back(sorted_[k].second);
             const auto j = std::size_t(sorted_[k].second);
+            if (G && !((G[i] * xij).squaredNorm() < reach2 || (G[j] * xij).squaredNorm() < reach2))
+              continue;
+            if (list) list->push_back(int(j));
             if (j < n_query && !(d2 < sorted_r_[k] * sorted_r_[k])) mine.emplace_back(int(j), int(i));
           }
       }

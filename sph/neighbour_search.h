@@ -25,6 +25,14 @@ public:
    */
   void build(const std::vector<Vec<dim>>& x, std::size_t n_query, const std::vector<double>& radius);
 
+  /**
+   * The same, keeping of those pairs only the ones inside either point's ellipse,
+   * |G_i x_ij|^2 < reach2 or |G_j x_ij|^2 < reach2 (ASPH: G = H^-1 of all n points), tested
+   * during the search: as build() and then filter() with that test, in one pass.
+   */
+  void build(const std::vector<Vec<dim>>& x, std::size_t n_query, const std::vector<double>& radius,
+             const std::vector<MatD<dim>>& G, double reach2);
+
   /// The same with one radius for all.
   void build(const std::vector<Vec<dim>>& x, std::size_t n_query, double radius) {
     build(x, n_query, std::vector<double>(x.size(), radius));
@@ -44,23 +52,13 @@ public:
   /// when the lists were set rather than built.
   const std::vector<std::size_t>& ranks() const { return rank_; }
 
-  /// Keep only the entries (i, j) with keep(i, j) (which must be symmetric to keep the lists so).
-  template <class Keep>
-  void filter(const Keep& keep) {
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < long(lists_.size()); ++i) {
-      auto& l = lists_[std::size_t(i)];
-      std::size_t out = 0;
-      for (const int j : l)
-        if (keep(int(i), j)) l[out++] = j;
-      l.resize(out);
-    }
-  }
-
   /// Total number of (ordered) pairs found in the last build.
   std::size_t pair_count() const;
 
 private:
+  void search(const std::vector<Vec<dim>>& x, std::size_t n_query, const std::vector<double>& radius,
+              const MatD<dim>* G, double reach2);
+
   std::vector<std::pair<std::uint64_t, int>> sorted_; ///< (cell key, particle), by key
   std::vector<Vec<dim>> sorted_x_;                     ///< positions in that order
   std::vector<double> sorted_r_;                       ///< radii in that order

@@ -351,20 +351,20 @@ void ParticleSystem<dim>::update_neighbours() {
     for (std::size_t g = p_.n_real; g < first; ++g) list_radius_[g] = list_radius_[ghost_source_[g - p_.n_real][0]];
     for (std::size_t g = first; g < p_.size(); ++g)
       list_radius_[g] = Kernel::support * p_.h[g] * (1.0 + opt_.neighbour_skin);
-    search_.build(p_.x, p_.n_real, list_radius_);
     ++list_builds_;
     // ASPH with H evolved by the flow: keep the pairs inside either inflated ellipse (ghosts carry
     // mirrored H). The ideal-H blend moves H every step, which would rebuild every step: circles.
     if (prune_to_ellipses()) {
-      std::vector<MatD<dim>> G(p_.size());
-      for (std::size_t i = 0; i < p_.size(); ++i) G[i] = p_.H[i].inverse();
+      std::vector<MatD<dim>>& G = build_g_;
+      G.resize(p_.size());
+#pragma omp parallel for schedule(static)
+      for (long i = 0; i < long(p_.size()); ++i) G[std::size_t(i)] = p_.H[std::size_t(i)].inverse();
       const double reach2 = std::pow(Kernel::support * (1.0 + opt_.neighbour_skin), 2);
-      search_.filter([&](int i, int j) {
-        const Vec<dim> xij = p_.x[i] - p_.x[j];
-        return (G[i] * xij).squaredNorm() < reach2 || (G[j] * xij).squaredNorm() < reach2;
-      });
+      search_.build(p_.x, p_.n_real, list_radius_, G, reach2);
       H_at_build_.assign(p_.H.begin(), p_.H.begin() + long(p_.n_real));
       invert_build_tensors();
+    } else {
+      search_.build(p_.x, p_.n_real, list_radius_);
     }
     build_pair_index();
     x_at_build_.assign(p_.x.begin(), p_.x.begin() + long(p_.n_real));

@@ -5,11 +5,13 @@
  */
 #include "sph/neighbour_search.h"
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 namespace {
@@ -92,4 +94,49 @@ TEST(NeighbourSearch, RebuildAfterMovesEqualsAFreshSearch) {
       ASSERT_EQ(got, truth[i]) << "particle " << i << " after moves of up to " << step;
     }
   }
+}
+
+TEST(NeighbourSearch, EllipseSearchKeepsThePairsInsideEitherEllipse) {
+  // ASPH: the pairs within the radii and inside either point's ellipse |G x| < reach, found in
+  // one pass, equal the brute-force set so filtered; their order is the circular lists' order
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), axis(0.01, 0.04), angle(0.0, 3.14159);
+  const std::size_t n = 2000, n_query = 1700;
+  std::vector<sph::Vec<2>> x(n);
+  std::vector<sph::MatD<2>> G(n);
+  std::vector<double> radius(n);
+  const double reach = 2.2;
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = {u(rng), u(rng)};
+    const double a = axis(rng), b = axis(rng), t = angle(rng);
+    sph::MatD<2> R;
+    R << std::cos(t), -std::sin(t), std::sin(t), std::cos(t);
+    const sph::MatD<2> H = R * sph::Vec<2>(a, b).asDiagonal() * R.transpose();
+    G[i] = H.inverse();
+    radius[i] = reach * std::max(a, b); // the ellipse's longest reach
+  }
+  sph::NeighbourSearch<2> circles, ellipses;
+  circles.build(x, n_query, radius);
+  ellipses.build(x, n_query, radius, G, reach * reach);
+  const auto truth = sph::brute_force_neighbours<2>(x, n_query, radius);
+  std::size_t kept = 0, dropped = 0;
+  for (std::size_t i = 0; i < n_query; ++i) {
+    std::vector<int> want, in_order;
+    auto inside = [&](int j) {
+      const sph::Vec<2> xij = x[i] - x[std::size_t(j)];
+      return (G[i] * xij).norm() < reach || (G[std::size_t(j)] * xij).norm() < reach;
+    };
+    for (const int j : truth[i]) (inside(j) ? want : in_order).push_back(j);
+    dropped += in_order.size();
+    in_order.clear();
+    for (const int j : circles.neighbours(i))
+      if (inside(j)) in_order.push_back(j);
+    ASSERT_EQ(ellipses.neighbours(i), in_order) << "particle " << i;
+    auto got = ellipses.neighbours(i);
+    std::sort(got.begin(), got.end());
+    ASSERT_EQ(got, want) << "particle " << i;
+    kept += got.size();
+  }
+  EXPECT_GT(kept, n_query);  // there are pairs inside the ellipses
+  EXPECT_GT(dropped, kept / 4); // and the circles held many outside them
 }
