@@ -28,7 +28,7 @@ public:
   /**
    * The same, keeping of those pairs only the ones inside either point's ellipse,
    * |G_i x_ij|^2 < reach2 or |G_j x_ij|^2 < reach2 (ASPH: G = H^-1 of all n points), tested
-   * during the search: as build() and then filter() with that test, in one pass.
+   * during the search; each list is build()'s with the other entries left out, in the same order.
    */
   void build(const std::vector<Vec<dim>>& x, std::size_t n_query, const std::vector<double>& radius,
              const std::vector<MatD<dim>>& G, double reach2);

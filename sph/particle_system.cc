@@ -355,8 +355,7 @@ void ParticleSystem<dim>::update_neighbours() {
     // ASPH with H evolved by the flow: keep the pairs inside either inflated ellipse (ghosts carry
     // mirrored H). The ideal-H blend moves H every step, which would rebuild every step: circles.
     if (prune_to_ellipses()) {
-      std::vector<MatD<dim>>& G = build_g_;
-      G.resize(p_.size());
+      std::vector<MatD<dim>> G(p_.size());
 #pragma omp parallel for schedule(static)
       for (long i = 0; i < long(p_.size()); ++i) G[std::size_t(i)] = p_.H[std::size_t(i)].inverse();
       const double reach2 = std::pow(Kernel::support * (1.0 + opt_.neighbour_skin), 2);

@@ -258,7 +258,6 @@ private:
   std::vector<PairTerms> pair_;
   long steps_ = 0;
   long list_builds_ = 0;
-  std::vector<MatD<dim>> build_g_; ///< ASPH: G of every point at the last list build (its search)
   bool smooth_due_ = false;           ///< ASPH: this step smooths the G field
   std::vector<MatD<dim>> g_smoothed_; ///< ASPH: the smoothed G, summed in the pair loop
   StageTimes times_;
