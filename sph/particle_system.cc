@@ -241,7 +241,8 @@ bool ParticleSystem<dim>::lists_valid() const {
   // A pair left out had r >= max(R_i, R_j) at the build and can have closed by twice the largest
   // displacement since; it still lies outside both supports while 2 h_k + 2 d_max <= R_k for all k.
   // (Measured: bounding the closing by the displacements' spread about their common centre instead
-  // builds as often in the Taylor plate and the penetration, whose bodies stop or split at once.)
+  // builds as often in the Taylor plate and 1 % less often in the penetration (3273 against 3313
+  // builds), whose bodies stop or split at once.)
   const double closing = 2.0 * std::sqrt(d2);
   constexpr double S = CubicSpline<dim>::support;
   for (std::size_t i = 0; i < p_.n_real; ++i)
