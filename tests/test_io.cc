@@ -119,6 +119,8 @@ TEST(Parameters, OverridesApplyAndAreChecked) {
   EXPECT_NE(error_of(taylor, {"Time/Ending=1"}).find("Ending"), std::string::npos);
   EXPECT_NE(error_of(taylor, {"Time/CFL=2"}).find("CFL"), std::string::npos);
   EXPECT_NE(error_of(taylor, {"no equals sign"}).find("no equals sign"), std::string::npos);
+  EXPECT_DOUBLE_EQ(io::read_scene(taylor, {"SPH/Neighbour skin=0.3"}).sph.neighbour_skin, 0.3);
+  EXPECT_NE(error_of(taylor, {"SPH/Neighbour skin=-1"}).find("Neighbour skin"), std::string::npos);
 }
 
 TEST(Parameters, EffectiveParametersAreComplete) {
