@@ -40,6 +40,12 @@ add_test(NAME run_plate_penetration_sph
 set_tests_properties(run_plate_penetration_sph PROPERTIES FIXTURES_SETUP plate_penetration_sph
                      LABELS regression TIMEOUT 600)
 
+add_test(NAME run_plate_penetration_asph
+         COMMAND impact run ${PROJECT_SOURCE_DIR}/problems/plate_penetration/asph.prm
+                 --output ${IMPACT_TEST_OUTPUT}/plate_penetration_asph --quiet)
+set_tests_properties(run_plate_penetration_asph PROPERTIES FIXTURES_SETUP plate_penetration_asph
+                     LABELS regression TIMEOUT 900)
+
 add_test(NAME run_plate_penetration_hybrid
          COMMAND impact run ${PROJECT_SOURCE_DIR}/problems/plate_penetration/hybrid.prm
                  --output ${IMPACT_TEST_OUTPUT}/plate_penetration_hybrid --quiet)
@@ -59,6 +65,9 @@ set_tests_properties(regression_taylor_plate_sph PROPERTIES FIXTURES_REQUIRED ta
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
 add_test(NAME regression_plate_penetration_sph COMMAND regression_tests --gtest_filter=PlatePenetration.Sph*)
 set_tests_properties(regression_plate_penetration_sph PROPERTIES FIXTURES_REQUIRED plate_penetration_sph
+                     ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
+add_test(NAME regression_plate_penetration_asph COMMAND regression_tests --gtest_filter=PlatePenetration.Asph*)
+set_tests_properties(regression_plate_penetration_asph PROPERTIES FIXTURES_REQUIRED plate_penetration_asph
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
 add_test(NAME regression_plate_penetration_hybrid COMMAND regression_tests --gtest_filter=PlatePenetration.Hybrid*)
 set_tests_properties(regression_plate_penetration_hybrid PROPERTIES FIXTURES_REQUIRED plate_penetration_hybrid

@@ -100,13 +100,20 @@ static void expect_penetration(const nlohmann::json& s) {
   // the projectile went through and slowed down
   EXPECT_GT(o["projectile_residual_velocity_m_per_s"].get<double>(), 1000.0);
   EXPECT_LT(o["projectile_residual_velocity_m_per_s"].get<double>(), 6180.0);
-  // no walls: momentum to round-off; energy: SPH measured 9e-5, hybrid 2.7e-4; bound 1e-3
+  // no walls: momentum to round-off; energy: SPH measured 9e-5, ASPH 7.5e-5, hybrid 2.7e-4;
+  // bound 1e-3
   EXPECT_LT(s["conservation"]["momentum_rel"].get<double>(), 1e-12);
   EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), 1e-3);
 }
 
 TEST(PlatePenetration, SphCraterAndDebrisWithinTable3) {
   expect_penetration(summary("plate_penetration_sph"));
+}
+
+TEST(PlatePenetration, AsphCraterAndDebrisWithinTable3) {
+  // the paper's lattice (the coarse one's crater, 4.1 cm, is not yet settled: README); measured
+  // 3.65 cm, L/W 1.48, energy 7.5e-5
+  expect_penetration(summary("plate_penetration_asph"));
 }
 
 TEST(PlatePenetration, HybridCraterAndDebrisWithinTable3) {
