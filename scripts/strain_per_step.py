@@ -2,8 +2,9 @@
 # @brief How much a particle run deforms per time step: the plastic strain each particle gains
 #        between two frames, divided by the steps between them; the largest over the frames of its
 #        maximum, 99th and 90th percentiles and mean over the particles.
-# usage: pvpython scripts/strain_per_step.py RUN_DIR STEPS_PER_FRAME
-# (RUN_DIR holds frames/particles_*.vtp; STEPS_PER_FRAME is the scene's Output/Frame interval.)
+# usage: pvpython scripts/strain_per_step.py RUN_DIR FRAME_INTERVAL
+# (RUN_DIR holds frames/particles_*.vtp; FRAME_INTERVAL is the run's Output/Frame interval, in steps;
+# the frame at the end time may close a shorter interval, whose figures then come out low.)
 # The ASPH G-field smoothing interval is in steps; this says what an interval means in strain, so
 # that a setting can be carried from one scene to another (README, plate penetration).
 import glob
