@@ -3,7 +3,7 @@
 #        between two frames, divided by the steps between them; the largest over the frames of its
 #        maximum, 99th and 90th percentiles and mean over the particles.
 # usage: pvpython scripts/strain_per_step.py RUN_DIR FRAME_INTERVAL
-# (RUN_DIR holds frames/particles_*.vtp; FRAME_INTERVAL is the run's Output/Frame interval, in steps;
+# (RUN_DIR holds frames/particles_*.vtp; FRAME_INTERVAL: the run's Output/Frame interval, in steps;
 # the frame at the end time may close a shorter interval, whose figures then come out low.)
 # The ASPH G-field smoothing interval is in steps; this says what an interval means in strain, so
 # that a setting can be carried from one scene to another (README, plate penetration).
