@@ -96,10 +96,19 @@ int main(int argc, char** argv) {
               a.stages.total(), b.stages.total());
   std::printf("| where | extra (s) | share |\n|---|---|---|\n");
   auto row = [&](const char* what, double s) { std::printf("| %s | %.3f | %.0f %% |\n", what, s, 100 * s / extra); };
+  // The pair loop gathers the Shepard sums of G on the steps that smooth: what it costs on those
+  // steps beyond its cost on the others belongs to the smoothing.
+  const double ns = double(a.stages.smoothing_steps);
+  const double in_loop =
+      ns > 0 && na > ns ? a.stages.pairs_on_smoothing_steps -
+                              ns * (a.stages.pairs - a.stages.pairs_on_smoothing_steps) / (na - ns)
+                        : 0.0;
   row("more steps (time step from the compressed axis of H)", from_steps);
-  row("pair loop per step (tensor kernel, wider ellipse search)", stage_extra(a.stages.pairs, b.stages.pairs));
+  row("pair loop per step (tensor kernel, wider ellipse search)",
+      stage_extra(a.stages.pairs, b.stages.pairs) - in_loop);
   row("neighbour lists per step", stage_extra(a.stages.neighbours, b.stages.neighbours));
-  row("G-field smoothing (every 2 steps)", stage_extra(a.stages.g_smoothing, b.stages.g_smoothing));
+  row("G-field smoothing (every 2 steps: its pass, and its sums in the pair loop)",
+      stage_extra(a.stages.g_smoothing, b.stages.g_smoothing) + in_loop);
   row("integration per step (H update, eigenvalue limits)", stage_extra(a.stages.integrate, b.stages.integrate));
   row("EOS per step", stage_extra(a.stages.eos, b.stages.eos));
 
@@ -115,5 +124,10 @@ int main(int argc, char** argv) {
   per_step("G-field smoothing", a.stages.g_smoothing, b.stages.g_smoothing);
   per_step("all stages", a.stages.total(), b.stages.total());
   per_step("wall (with the time step, output, set-up)", a.summary.wall_s, b.summary.wall_s);
+  if (ns > 0 && na > ns)
+    std::printf("\nASPH pair loop, 1 thread: %.1f us on the %.0f steps that smooth G, %.1f us on the "
+                "other %.0f\n",
+                1e6 * a.stages.pairs_on_smoothing_steps / ns, ns,
+                1e6 * (a.stages.pairs - a.stages.pairs_on_smoothing_steps) / (na - ns), na - ns);
   return 0;
 }

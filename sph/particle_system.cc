@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <type_traits>
 
@@ -423,6 +424,9 @@ void ParticleSystem<dim>::compute_rates() {
   }
 
   ScopedTimer timer(times_.pairs);
+  double on_smoothing_step = 0;
+  std::optional<ScopedTimer> smoothing_timer;
+  if (smooth_due_) smoothing_timer.emplace(on_smoothing_step), ++times_.smoothing_steps;
   const bool art = opt_.artificial_stress > 0;
   if (art) {
     art_.resize(n_all);
@@ -438,6 +442,8 @@ void ParticleSystem<dim>::compute_rates() {
     art ? pair_loop<ScalarSmoothing<dim>, true>(sm) : pair_loop<ScalarSmoothing<dim>, false>(sm);
   }
   interface_reactions();
+  smoothing_timer.reset();
+  times_.pairs_on_smoothing_steps += on_smoothing_step;
 }
 
 template <int dim>

@@ -86,6 +86,10 @@ struct StageTimes {
   double neighbours = 0; ///< ghosts and neighbour lists
   double pairs = 0;      ///< the pair loop (rates)
   double g_smoothing = 0; ///< ASPH: smoothing of the G field
+  /// ASPH: the part of `pairs` spent on the steps that smooth G (the pair loop then also gathers
+  /// the Shepard sums of G), and how many steps those were
+  double pairs_on_smoothing_steps = 0;
+  long smoothing_steps = 0;
   double total() const { return integrate + eos + neighbours + pairs + g_smoothing; }
 };
 
