@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 using namespace materials;
@@ -133,6 +134,44 @@ TEST(Jaumann, ShearTermIsTwiceShearModulusTimesDeviatoricRate) {
   EXPECT_NEAR(rate.trace(), 0.0, 1e-12 * 6e13);
 }
 
+
+TEST(Jaumann, ClosedFormRotationIsTheHughesWingetCayleyTransform) {
+  // for spins of every size (dt |W| from 1e-6 to 10) the closed form equals (I - A)^-1 (I + A),
+  // A = dt W / 2, and is orthogonal with determinant 1
+  std::srand(7);
+  for (int k = 0; k < 200; ++k) {
+    const Mat3 L = Mat3::Random() * 1e4;
+    const Mat3 W = skew(L);
+    const double dt = std::pow(10.0, -10.0 + 7.0 * k / 199.0);
+    const Mat3 A = 0.5 * dt * W;
+    const Mat3 reference = (Mat3::Identity() - A).inverse() * (Mat3::Identity() + A);
+    const Mat3 q = half_step_rotation(W, dt);
+    EXPECT_LT((q - reference).norm(), 1e-14) << "dt |W| = " << dt * W.norm();
+    EXPECT_LT((q * q.transpose() - Mat3::Identity()).norm(), 1e-14);
+    EXPECT_NEAR(q.determinant(), 1.0, 1e-14);
+  }
+}
+
+TEST(Jaumann, IncrementEqualsTheRotatedStressPlusTheElasticStep) {
+  // jaumann_increment against Q s Q^T + 2 G dt dev(D) with Q from the explicit inverse: a general
+  // 3D L and s, and plane strain (L and s with no z shear), which takes the increment's 2D path
+  std::srand(11);
+  const double G = 80e9;
+  for (int k = 0; k < 200; ++k) {
+    Mat3 L = Mat3::Random() * 1e5, s = Mat3::Random() * 1e8;
+    s = deviator(sym(s));
+    if (k % 2) {
+      L.row(2).setZero(), L.col(2).setZero();
+      s(0, 2) = s(2, 0) = s(1, 2) = s(2, 1) = 0;
+    }
+    const double dt = std::pow(10.0, -9.0 + 4.0 * k / 199.0);
+    const Mat3 A = 0.5 * dt * skew(L);
+    const Mat3 q = (Mat3::Identity() - A).inverse() * (Mat3::Identity() + A);
+    const Mat3 reference = q * s * q.transpose() + 2.0 * G * dt * deviator(sym(L));
+    EXPECT_LT((jaumann_increment(s, L, G, dt) - reference).norm(), 1e-14 * reference.norm())
+        << (k % 2 ? "plane strain" : "3D") << ", dt |W| = " << dt * skew(L).norm();
+  }
+}
 TEST(Material, TemperatureFromPlasticWorkOrInternalEnergy) {
   Material m;
   m.specific_heat = 452.0;
