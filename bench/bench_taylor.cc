@@ -125,8 +125,8 @@ int main(int argc, char** argv) {
   per_step("all stages", a.stages.total(), b.stages.total());
   per_step("wall (with the time step, output, set-up)", a.summary.wall_s, b.summary.wall_s);
   if (ns > 0 && na > ns)
-    std::printf("\nASPH pair loop, 1 thread: %.1f us on the %.0f steps that smooth G, %.1f us on the "
-                "other %.0f\n",
+    std::printf("\nASPH pair loop, 1 thread: %.1f us on the %.0f steps that smooth G, %.1f us on "
+                "the other %.0f\n",
                 1e6 * a.stages.pairs_on_smoothing_steps / ns, ns,
                 1e6 * (a.stages.pairs - a.stages.pairs_on_smoothing_steps) / (na - ns), na - ns);
   return 0;

@@ -42,9 +42,11 @@ inline Mat3 half_step_rotation(const Mat3& W, double dt) {
  */
 inline Mat3 jaumann_increment(const Mat3& s, const Mat3& L, double shear_modulus, double dt) {
   Mat3 turned;
-  if (L(0, 2) == 0 && L(1, 2) == 0 && L(2, 0) == 0 && L(2, 1) == 0 && s(0, 2) == 0 && s(1, 2) == 0) {
-    // plane strain (a 2D scene): Q turns the x-y block by c = (1 - t^2) / (1 + t^2),
-    // n = 2 t / (1 + t^2), t = dt W_yx / 2, and keeps s_zz; the same Q as below, in fewer operations
+  const bool plane_strain =
+      L(0, 2) == 0 && L(1, 2) == 0 && L(2, 0) == 0 && L(2, 1) == 0 && s(0, 2) == 0 && s(1, 2) == 0;
+  if (plane_strain) {
+    // (a 2D scene) Q turns the x-y block by c = (1 - t^2) / (1 + t^2), n = 2 t / (1 + t^2),
+    // t = dt W_yx / 2, and keeps s_zz: the same Q as below, in fewer operations
     const double t = 0.25 * dt * (L(1, 0) - L(0, 1)), k = 1.0 / (1.0 + t * t);
     const double c = (1.0 - t * t) * k, n = 2.0 * t * k;
     const double a = s(0, 0), b = s(0, 1), d = s(1, 1);
