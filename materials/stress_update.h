@@ -7,7 +7,6 @@
 
 #include "materials/tensor.h"
 
-
 namespace materials {
 
 /**

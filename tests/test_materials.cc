@@ -134,7 +134,6 @@ TEST(Jaumann, ShearTermIsTwiceShearModulusTimesDeviatoricRate) {
   EXPECT_NEAR(rate.trace(), 0.0, 1e-12 * 6e13);
 }
 
-
 TEST(Jaumann, ClosedFormRotationIsTheHughesWingetCayleyTransform) {
   // for spins of every size (dt |W| from 1e-6 to 10) the closed form equals (I - A)^-1 (I + A),
   // A = dt W / 2, and is orthogonal with determinant 1
@@ -172,6 +171,7 @@ TEST(Jaumann, IncrementEqualsTheRotatedStressPlusTheElasticStep) {
         << (k % 2 ? "plane strain" : "3D") << ", dt |W| = " << dt * skew(L).norm();
   }
 }
+
 TEST(Material, TemperatureFromPlasticWorkOrInternalEnergy) {
   Material m;
   m.specific_heat = 452.0;
