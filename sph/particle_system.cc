@@ -424,9 +424,11 @@ void ParticleSystem<dim>::compute_rates() {
   }
 
   ScopedTimer timer(times_.pairs);
-  double on_smoothing_step = 0;
-  std::optional<ScopedTimer> smoothing_timer;
-  if (smooth_due_) smoothing_timer.emplace(on_smoothing_step), ++times_.smoothing_steps;
+  std::optional<ScopedTimer> smoothing_timer; // the same scope, on the steps that smooth G
+  if (smooth_due_) {
+    smoothing_timer.emplace(times_.pairs_on_smoothing_steps);
+    ++times_.smoothing_steps;
+  }
   const bool art = opt_.artificial_stress > 0;
   if (art) {
     art_.resize(n_all);
@@ -442,8 +444,6 @@ void ParticleSystem<dim>::compute_rates() {
     art ? pair_loop<ScalarSmoothing<dim>, true>(sm) : pair_loop<ScalarSmoothing<dim>, false>(sm);
   }
   interface_reactions();
-  smoothing_timer.reset();
-  times_.pairs_on_smoothing_steps += on_smoothing_step;
 }
 
 template <int dim>
