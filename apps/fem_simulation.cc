@@ -163,6 +163,7 @@ void FemSimulation<dim>::fill_summary(long steps, double t, double wall_s) {
   summary_.element_updates_per_s =
       wall_s > 0 ? double(steps) * double(solid_->n_cells()) / wall_s : 0.0;
   fill_conservation(summary_, initial_, now); // (the walls take momentum)
+  summary_.walls_energy_rel = (now.walls - initial_.walls) / std::abs(initial_.total());
   summary_.observables = measure_fem<dim>(scene_, *solid_);
 }
 
@@ -189,7 +190,7 @@ void FemSimulation<dim>::run() {
   for (int d = 0; d < dim; ++d)
     history << ",v"
             << "xyz"[d] << "_m_per_s";
-  history << ",kinetic_J,internal_J\n";
+  history << ",kinetic_J,internal_J,walls_J\n";
   auto frame = [&] {
     if (last_frame == step) return;
     last_frame = step;
@@ -198,7 +199,7 @@ void FemSimulation<dim>::run() {
     history << t;
     for (int d = 0; d < dim; ++d)
       history << "," << v[d];
-    history << "," << tot.kinetic << "," << tot.internal << "\n";
+    history << "," << tot.kinetic << "," << tot.internal << "," << tot.walls << "\n";
     io::write_atomically((fs::path(scene_.output_dir) / history_name).string(), history.str());
     if (!scene_.write_frames) return;
     std::ostringstream name;

@@ -104,6 +104,7 @@ void HybridSimulation<dim>::fill_summary(long steps, double t, double wall_s, do
   s.nodes = solid_->n_nodes();
   s.element_updates_per_s = 0;
   fill_conservation(s, initial_, now);
+  s.walls_energy_rel = (now.walls - initial_.walls) / std::abs(initial_.total());
   s.hybrid = true;
   const auto& log = hybrid_->log();
   s.conversions = long(log.size());
@@ -174,7 +175,7 @@ void HybridSimulation<dim>::run() {
   long step = 0, last_frame = -1;
   std::size_t logged = 0;
   std::ostringstream history;
-  history << "t_s,particles,elements_alive,conversions,kinetic_J,internal_J,interface_work_J\n";
+  history << "t_s,particles,elements_alive,conversions,kinetic_J,internal_J,walls_J,interface_work_J\n";
   std::string history_name = "history.csv", prefix = "particles", mesh_prefix = "mesh";
 
   hybrid_->initialise();
@@ -235,7 +236,7 @@ void HybridSimulation<dim>::run() {
       const auto tot = sim.hybrid_->totals();
       history << t << "," << sim.particles_->n_real() << "," << sim.solid_->n_alive() << ","
               << sim.hybrid_->log().size() << "," << tot.kinetic << "," << tot.internal << ","
-              << sim.hybrid_->interface_work() << "\n";
+              << tot.walls << "," << sim.hybrid_->interface_work() << "\n";
       const fs::path dir(sim.scene_.output_dir);
       io::write_atomically((dir / history_name).string(), history.str());
       if (sim.hybrid_->log().size() != logged) {

@@ -302,6 +302,7 @@ HybridTotals<dim> Hybrid<dim>::totals() const {
   t.mass = fe.mass + pt.mass;
   t.kinetic = fe.kinetic + pt.kinetic;
   t.internal = fe.internal + pt.internal;
+  t.walls = fe.walls;
   t.momentum = fe.momentum + pt.momentum;
   t.momentum_scale = fe.momentum_scale + pt.momentum_scale;
   return t;

@@ -70,9 +70,10 @@ struct HybridVote {
 template <int dim>
 struct HybridTotals {
   double mass = 0, kinetic = 0, internal = 0;
+  double walls = 0; ///< the energy the rigid walls took from the mesh's nodes (FemTotals::walls)
   Eigen::Matrix<double, dim, 1> momentum = Eigen::Matrix<double, dim, 1>::Zero();
   double momentum_scale = 0;
-  double total() const { return kinetic + internal; }
+  double total() const { return kinetic + internal + walls; }
 };
 
 /// What the coupling itself carries between steps, for checkpoints (the two parts have their own).

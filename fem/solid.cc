@@ -359,17 +359,24 @@ void Solid<dim>::apply_walls(double dt) {
   // through, and lands on the plane; it may leave the wall again. With friction, that normal
   // velocity change dv_n also takes up to friction x dv_n of its tangential velocity (Coulomb, in
   // impulse form: sliding when that does not stop it, sticking when it does).
+  // The energy that takes, booked as the walls' share of the balance, is what it changes in the
+  // leapfrog's kinetic energy (totals()): with q the half-step velocity before the wall, p after it
+  // and a the step's acceleration, 1/2 m (q - p) . (q + p - dt a). (A node resting on a wall, p = 0
+  // and q = dt a each step, then takes nothing, as it should; 1/2 m (|q|^2 - |p|^2) would book
+  // 1/2 m |dt a|^2 every step.)
   for (const auto& w : walls_)
     for (std::size_t k = 0; k < x_.size(); ++k) {
       const double gap = (x_[k] + dt * v_[k] - w.point).dot(w.normal);
       if (!(gap < 0)) continue;
       const double dv_n = -gap / dt;
+      const Vec<dim> q = v_[k];
       v_[k] += dv_n * w.normal;
       if (w.friction > 0) {
         const Vec<dim> vt = v_[k] - v_[k].dot(w.normal) * w.normal;
         const double speed = vt.norm();
         if (speed > 0) v_[k] -= std::min(1.0, w.friction * dv_n / speed) * vt;
       }
+      wall_energy_ += 0.5 * m_[k] * (q - v_[k]).dot(q + v_[k] - dt * a_[k]);
     }
 }
 
@@ -446,6 +453,7 @@ FemTotals<dim> Solid<dim>::totals() const {
   }
   for (std::size_t c = 0; c < mass_.size(); ++c)
     if (alive_[c]) t.internal += mass_[c] * e_[c];
+  t.walls = wall_energy_;
   return t;
 }
 
@@ -542,7 +550,7 @@ template <int dim>
 FemSnapshot<dim> Solid<dim>::snapshot() const {
   FemSnapshot<dim> s{x_,         v_,       a_,        v_mid_, volume_, rho_, e_,     p_,
                      c_,         jac_ratio_, dt_cell_, dt_cell0_, {},    {},   {},     m_,
-                     alive_,     f_ext_,     steps_};
+                     alive_,     f_ext_,     steps_,   wall_energy_};
   for (const auto* h : qp_) {
     s.qp_s.push_back(h->s);
     s.qp_eps_p.push_back(h->eps_p);
@@ -598,6 +606,7 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
     qp_[k]->T = s.qp_T[k];
   }
   steps_ = s.steps;
+  wall_energy_ = s.wall_energy;
 }
 
 template <int dim>

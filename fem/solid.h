@@ -83,9 +83,10 @@ struct StepVote {
 template <int dim>
 struct FemTotals {
   double mass = 0, kinetic = 0, internal = 0;
+  double walls = 0; ///< the kinetic energy the rigid walls have taken (inelastic stops, friction)
   Vec<dim> momentum = Vec<dim>::Zero();
   double momentum_scale = 0;
-  double total() const { return kinetic + internal; }
+  double total() const { return kinetic + internal + walls; }
 };
 
 /// Everything a step depends on beyond the mesh and the masses of setup(): for checkpoints.
@@ -99,6 +100,7 @@ struct FemSnapshot {
   std::vector<int> alive;
   std::vector<Vec<dim>> f_ext; ///< external nodal forces (empty: none)
   long steps = 0;
+  double wall_energy = 0; ///< FemTotals::walls
 };
 
 template <int dim>
@@ -259,6 +261,7 @@ class Solid {
   /// a_k = (f_int + f_ext) / m_k (0 for a massless node).
   void update_acceleration(std::size_t k);
   long steps_ = 0;
+  double wall_energy_ = 0; ///< FemTotals::walls, summed in apply_walls
 };
 
 } // namespace fem

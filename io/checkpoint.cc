@@ -355,7 +355,7 @@ Checkpoint<dim> read_checkpoint(const std::string& path) {
 }
 
 namespace {
-constexpr const char* fem_format_name = "impact-fem-checkpoint-1";
+constexpr const char* fem_format_name = "impact-fem-checkpoint-2";
 
 /// The datasets of an FE snapshot, by name, for writing and reading alike.
 template <int dim, class Visit>
@@ -384,6 +384,7 @@ void fem_fields(fem::FemSnapshot<dim>& s, Visit&& visit) {
 template <int dim>
 void put_fem(Writer& w, const fem::FemSnapshot<dim>& snap, const std::string& prefix) {
   w.attribute(prefix.empty() ? "internal_steps" : prefix + "internal_steps", snap.steps);
+  w.attribute(prefix + "wall_energy_J", snap.wall_energy);
   auto state = snap;
   fem_fields<dim>(state, [&](const std::string& name, const auto& v) { w.data(prefix + name, v); });
 }
@@ -391,6 +392,7 @@ void put_fem(Writer& w, const fem::FemSnapshot<dim>& snap, const std::string& pr
 template <int dim>
 void get_fem(Reader& rd, fem::FemSnapshot<dim>& s, const std::string& prefix) {
   s.steps = rd.number<long>(prefix.empty() ? "internal_steps" : prefix + "internal_steps");
+  s.wall_energy = rd.number<double>(prefix + "wall_energy_J");
   fem_fields<dim>(s, [&](const std::string& name, auto& v) {
     v = rd.template data<typename std::decay_t<decltype(v)>::value_type>(prefix + name);
   });
@@ -413,7 +415,7 @@ FemCheckpoint<dim> read_fem_checkpoint(const std::string& path) {
 }
 
 namespace {
-constexpr const char* hybrid_format_name = "impact-hybrid-checkpoint-1";
+constexpr const char* hybrid_format_name = "impact-hybrid-checkpoint-2";
 const std::vector<std::string> criteria{"inverted", "plastic strain", "jacobian ratio", "time step",
                                         "at start"};
 using EventRow = Eigen::Matrix<double, 17, 1>;

@@ -48,7 +48,8 @@ void write_checkpoint(const std::string& path, const Checkpoint<dim>& c);
 template <int dim>
 Checkpoint<dim> read_checkpoint(const std::string& path);
 
-/// The same for an FE run: groups `nodes/`, `elements/`, `gauss_points/` (format "impact-fem-checkpoint-1").
+/// The same for an FE run: groups `nodes/`, `elements/`, `gauss_points/`, the energy the walls
+/// took as attribute `wall_energy_J` (format "impact-fem-checkpoint-2").
 template <int dim>
 struct FemCheckpoint {
   std::string scene, method;
@@ -64,7 +65,7 @@ template <int dim>
 FemCheckpoint<dim> read_fem_checkpoint(const std::string& path);
 
 /// A hybrid run: the particle groups as in a particle checkpoint, the mesh's as in an FE one
-/// with "mesh_" before each name, and `coupling/` (format "impact-hybrid-checkpoint-1").
+/// with "mesh_" before each name, and `coupling/` (format "impact-hybrid-checkpoint-2").
 template <int dim>
 struct HybridCheckpoint {
   std::string scene, method;

@@ -43,6 +43,7 @@ std::string to_json(const RunSummary& s) {
   }
   j["conservation"] = {
       {"mass_rel", s.mass_rel}, {"momentum_rel", s.momentum_rel}, {"energy_rel", s.energy_rel}};
+  if (s.elements > 0) j["conservation"]["walls_energy_rel"] = s.walls_energy_rel;
   nlohmann::ordered_json obs = nlohmann::ordered_json::object();
   for (const auto& [k, v] : s.observables) obs[k] = v;
   j["observables"] = obs;

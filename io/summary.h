@@ -22,6 +22,9 @@ struct RunSummary {
   std::size_t elements = 0, nodes = 0; ///< FE scenes
   double element_updates_per_s = 0;
   double mass_rel = 0, momentum_rel = 0, energy_rel = 0;
+  /// FE and hybrid scenes: the kinetic energy the rigid walls took from the mesh's nodes over the
+  /// run, relative to the start's total energy; energy_rel counts it on the balance's books.
+  double walls_energy_rel = 0;
   /// Hybrid scenes: conversions in all and per criterion, elements left, the interface's work on
   /// the mesh and the energy it moved into the elements [J], the largest relative mismatch of
   /// mass, momentum and energy over the conversions (the log is DIR/conversions.csv).

@@ -183,13 +183,21 @@ TEST(FemSolid, ElasticWaveInABarArrivesAtLOverCL) {
     if (arrival == 0 && bar.solid.velocities()[end][0] > 0) arrival = t;
     worst = std::max(worst, std::abs(bar.solid.totals().total() - e0) / e0);
   }
-  std::printf("elastic bar: arrival %.4g us, L/c_L %.4g us, energy error %.2e\n", arrival * 1e6,
-              t_a * 1e6, worst);
+  double row_mass = 0; // the nodes that start on the wall at x = 0
+  for (std::size_t k = 0; k < bar.solid.n_nodes(); ++k)
+    if (bar.solid.positions()[k][0] < 1e-3 * L) row_mass += bar.solid.nodal_masses()[k];
+  const double walls = bar.solid.totals().walls, row = 0.5 * row_mass * v0 * v0;
+  std::printf("elastic bar: arrival %.4g us, L/c_L %.4g us, energy error %.2e, walls took %.3e J "
+              "(the first row's kinetic energy %.3e J)\n",
+              arrival * 1e6, t_a * 1e6, worst, walls, row);
   EXPECT_NEAR(arrival, t_a, 0.02 * t_a);
-  // No viscosity. The leapfrog's own energy (Solid::totals) stays within 1e-5 until the wave
-  // nears the wall again; what is lost goes at the rigid wall (the first node's inelastic stop, and
-  // the contact thereafter): 6.7e-3, 4.2e-3, 2.6e-3 with 200, 400, 800 elements.
-  EXPECT_LT(worst, 6e-3);
+  // No viscosity. The rigid walls take energy (the first node row's inelastic stop, and the
+  // contact's ringing thereafter: 4.2e-3 of the total with 400 elements); with what they took on
+  // the books (Solid::totals), the leapfrog's energy is kept to 1.5e-5 with 200, 400 and 800
+  // elements (a node resting on a side wall takes nothing; booked as 1/2 m |q|^2 - 1/2 m |p|^2 of the
+  // half-step velocity, the error is 1.5e2).
+  EXPECT_LT(worst, 5e-5);
+  EXPECT_GT(walls, row);
 }
 
 TEST(FemSolid, CopperPistonElasticPrecursorAndHel) {

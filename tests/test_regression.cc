@@ -40,6 +40,14 @@ static void expect_taylor_plate(const nlohmann::json& s, double width_max, doubl
   EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), energy_max);
 }
 
+/// A meshed plate's bottom node row (1/134 of the mass, at 200 m/s) stops at the wall inelastically:
+/// the walls take at least its share of the kinetic energy (measured: 8.8e-3 FE, 8.7e-3 hybrid).
+static void expect_wall_took_the_bottom_row(const nlohmann::json& s) {
+  const double walls = s["conservation"]["walls_energy_rel"].get<double>();
+  EXPECT_GT(walls, 1.0 / 134);
+  EXPECT_LT(walls, 2e-2);
+}
+
 TEST(TaylorPlate, SphShapeWithinTheSpreadOfTable1) {
   // Table 1 spread: heights 2.09-2.18 cm, widths 1.52-1.93 cm; energy: the rigid ghost wall and
   // the leapfrog, measured 3.8e-5
@@ -55,20 +63,21 @@ TEST(TaylorPlate, AsphShapeWithinTheSpreadOfTable1) {
 
 TEST(TaylorPlate, FemShapeBesideTheParticleRows) {
   // Table 1's spread as for SPH. The issue asks width <= 1.85 cm (EPIC-2's 1.70): not met; ours is
-  // 1.905 cm, CFL-converged and within 1.2 % of our SPH (README). Energy: the bottom node row
-  // stops at the wall inelastically (its 0.75 % of the mass carried 0.75 % of the kinetic energy);
-  // measured 8.4e-3.
+  // 1.905 cm, CFL-converged and within 1.2 % of our SPH (README). Energy, with what the walls
+  // took on the books: measured 3.4e-4.
   const auto s = summary("taylor_plate_fem");
   EXPECT_EQ(s["run"]["elements"].get<int>(), 1340);
-  expect_taylor_plate(s, 0.0200, 1.5e-2);
+  expect_taylor_plate(s, 0.0200, 1e-3);
+  expect_wall_took_the_bottom_row(s);
 }
 
 TEST(TaylorPlate, HybridShapeWithinTheIssueBounds) {
   // the FE plate converting into ASPH particles near the impact face: the issue's bounds
-  // [2.00, 2.25] x [1.45, 1.85] cm (EPIC-2 2.11 x 1.70). Energy: as the FE run, the node row that
-  // stops at the wall (8.4e-3 there); mass to the round-off of the conversions.
+  // [2.00, 2.25] x [1.45, 1.85] cm (EPIC-2 2.11 x 1.70). Energy, the walls' share on the books:
+  // measured 2.1e-5; mass to the round-off of the conversions.
   const auto s = summary("taylor_plate_hybrid");
-  expect_taylor_plate(s, 0.0185, 1.5e-2, 1e-12);
+  expect_taylor_plate(s, 0.0185, 1e-3, 1e-12);
+  expect_wall_took_the_bottom_row(s);
   const auto& k = s["coupling"];
   const long conversions = k["conversions"];
   std::printf("%ld conversions, %ld elements left, %zu particles\n", conversions,
