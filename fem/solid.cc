@@ -611,18 +611,28 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
 
 template <int dim>
 void Solid<dim>::check_finite() const {
-  for (std::size_t c = 0; c < cell_nodes_.size(); ++c) {
-    if (!alive_[c]) continue;
+  // every node once, then every element with its nodes' verdicts: the first bad element in order
+  const long n_nodes = long(x_.size()), n_cells = long(cell_nodes_.size());
+  std::vector<char> node_ok(x_.size());
+#pragma omp parallel for schedule(static)
+  for (long k = 0; k < n_nodes; ++k)
+    node_ok[k] = x_[k].allFinite() && v_[k].allFinite();
+  long first_bad = n_cells;
+#pragma omp parallel for schedule(static) reduction(min : first_bad)
+  for (long c = 0; c < n_cells; ++c) {
+    if (!alive_[c] || c > first_bad) continue;
     bool ok = std::isfinite(e_[c]) && std::isfinite(p_[c]) && rho_[c] > 0;
     for (int a = 0; a < nodes_per_cell && ok; ++a)
-      ok = x_[cell_nodes_[c][a]].allFinite() && v_[cell_nodes_[c][a]].allFinite();
+      ok = node_ok[cell_nodes_[c][a]];
     for (int q = 0; q < qpoints_per_cell && ok; ++q)
-      ok = history(c, q).s.allFinite();
-    if (!ok)
-      throw ElementError("non-finite state in element " + std::to_string(c) + " (rho = " +
-                             std::to_string(rho_[c]) + ", e = " + std::to_string(e_[c]) + ")",
-                         long(c));
+      ok = history(std::size_t(c), q).s.allFinite();
+    if (!ok) first_bad = std::min(first_bad, c);
   }
+  if (first_bad == n_cells) return;
+  const std::size_t c = std::size_t(first_bad);
+  throw ElementError("non-finite state in element " + std::to_string(c) + " (rho = " +
+                         std::to_string(rho_[c]) + ", e = " + std::to_string(e_[c]) + ")",
+                     first_bad);
 }
 
 template <int dim>

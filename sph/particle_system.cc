@@ -789,50 +789,72 @@ void ParticleSystem<dim>::end_step(double dt) {
 
 template <int dim>
 TimeStepVote ParticleSystem<dim>::stable_time_step() const {
-  TimeStepVote vote{std::numeric_limits<double>::infinity(), "none", -1};
-  for (std::size_t i = 0; i < p_.n_real; ++i) {
+  // Each particle's limit in parallel, then the first particle with the smallest (as a serial scan
+  // over the particles and, within one, CFL, acceleration, density rate would name it).
+  static constexpr const char* reasons[] = {"CFL", "acceleration", "density rate"};
+  const long n = long(p_.n_real);
+  std::vector<double> dt(p_.n_real);
+  std::vector<char> why(p_.n_real);
+  const double inf = std::numeric_limits<double>::infinity();
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
     const auto& mat = materials_[p_.material[i]];
     const double g = mat.strength->shear_modulus();
     const double c_l = std::sqrt(p_.c[i] * p_.c[i] + 4.0 * g / (3.0 * p_.rho[i]));
     const double signal = c_l + 0.6 * (opt_.alpha * p_.c[i] + opt_.beta * r_.max_mu[i]);
-    const double h = step_length(i);
-    const double dt_cfl = signal > 0 ? opt_.cfl * h / signal
-                                     : std::numeric_limits<double>::infinity();
-    if (dt_cfl < vote.dt) vote = {dt_cfl, "CFL", long(i)};
+    const double h = step_length(std::size_t(i));
+    double best = inf;
+    char kind = -1;
+    const double dt_cfl = signal > 0 ? opt_.cfl * h / signal : inf;
+    if (dt_cfl < best) best = dt_cfl, kind = 0;
     const double a = r_.dv[i].norm();
-    const double dt_acc = a > 0 ? opt_.cfl * std::sqrt(h / a)
-                                : std::numeric_limits<double>::infinity();
-    if (dt_acc < vote.dt) vote = {dt_acc, "acceleration", long(i)};
+    const double dt_acc = a > 0 ? opt_.cfl * std::sqrt(h / a) : inf;
+    if (dt_acc < best) best = dt_acc, kind = 1;
     // in expansion the density may fall by at most a fraction cfl of itself in a step: there c and
     // the viscous signal vanish, and nothing else keeps an expansion into vacuum from driving rho
     // through zero (in compression the CFL limit with the viscous signal holds)
     const double rate = std::max(-r_.drho[i], 0.0);
-    const double dt_rho = rate > 0 ? opt_.cfl * p_.rho[i] / rate : std::numeric_limits<double>::infinity();
-    if (dt_rho < vote.dt) vote = {dt_rho, "density rate", long(i)};
+    const double dt_rho = rate > 0 ? opt_.cfl * p_.rho[i] / rate : inf;
+    if (dt_rho < best) best = dt_rho, kind = 2;
+    dt[std::size_t(i)] = best;
+    why[std::size_t(i)] = kind;
   }
+  TimeStepVote vote{inf, "none", -1};
+  for (std::size_t i = 0; i < p_.n_real; ++i)
+    if (dt[i] < vote.dt) vote = {dt[i], reasons[int(why[i])], long(i)};
   return vote;
 }
 
 template <int dim>
 void ParticleSystem<dim>::check_finite() const {
-  for (std::size_t i = 0; i < p_.n_real; ++i) {
-    const char* bad = nullptr;
-    if (!p_.x[i].allFinite()) bad = "position";
-    else if (!p_.v[i].allFinite()) bad = "velocity";
-    else if (!std::isfinite(p_.rho[i]) || !(p_.rho[i] > 0)) bad = "density";
-    else if (!std::isfinite(p_.e[i])) bad = "internal energy";
-    else if (!std::isfinite(p_.h[i]) || !(p_.h[i] > 0)) bad = "smoothing length";
-    else if (!p_.s[i].allFinite()) bad = "deviatoric stress";
-    else if (opt_.asph && !p_.H[i].allFinite()) bad = "smoothing tensor";
-    else if (!std::isfinite(p_.p[i])) bad = "pressure";
-    if (bad) {
-      std::ostringstream msg;
-      msg << "non-finite or non-physical " << bad << " at particle " << i << " (x = "
-          << p_.x[i].transpose() << ", rho = " << p_.rho[i] << ", e = " << p_.e[i]
-          << ", h = " << p_.h[i] << ")";
-      throw StateError(msg.str(), long(i));
-    }
-  }
+  const long n = long(p_.n_real);
+  long first_bad = n;
+#pragma omp parallel for schedule(static) reduction(min : first_bad)
+  for (long i = 0; i < n; ++i)
+    if (i < first_bad && !state_is_finite(std::size_t(i))) first_bad = i;
+  if (first_bad == n) return;
+  const std::size_t i = std::size_t(first_bad);
+  const char* bad = nullptr;
+  if (!p_.x[i].allFinite()) bad = "position";
+  else if (!p_.v[i].allFinite()) bad = "velocity";
+  else if (!std::isfinite(p_.rho[i]) || !(p_.rho[i] > 0)) bad = "density";
+  else if (!std::isfinite(p_.e[i])) bad = "internal energy";
+  else if (!std::isfinite(p_.h[i]) || !(p_.h[i] > 0)) bad = "smoothing length";
+  else if (!p_.s[i].allFinite()) bad = "deviatoric stress";
+  else if (opt_.asph && !p_.H[i].allFinite()) bad = "smoothing tensor";
+  else bad = "pressure";
+  std::ostringstream msg;
+  msg << "non-finite or non-physical " << bad << " at particle " << i << " (x = "
+      << p_.x[i].transpose() << ", rho = " << p_.rho[i] << ", e = " << p_.e[i] << ", h = " << p_.h[i]
+      << ")";
+  throw StateError(msg.str(), long(i));
+}
+
+template <int dim>
+bool ParticleSystem<dim>::state_is_finite(std::size_t i) const {
+  return p_.x[i].allFinite() && p_.v[i].allFinite() && std::isfinite(p_.rho[i]) && p_.rho[i] > 0 &&
+         std::isfinite(p_.e[i]) && std::isfinite(p_.h[i]) && p_.h[i] > 0 && p_.s[i].allFinite() &&
+         (!opt_.asph || p_.H[i].allFinite()) && std::isfinite(p_.p[i]);
 }
 
 template <int dim>

@@ -189,6 +189,8 @@ public:
 
 private:
   void evaluate_eos();
+  /// Particle i's state is finite and its density and smoothing length positive.
+  bool state_is_finite(std::size_t i) const;
   /// Ghosts mirror the real particles within `reach` of a wall; the set is chosen on a rebuild
   /// and refreshed from its sources otherwise.
   void make_ghosts(bool rebuild, double reach);

@@ -84,22 +84,26 @@ set_tests_properties(regression_taylor_plate_asph PROPERTIES FIXTURES_REQUIRED t
 
 # ParaView opens the series and renders the last frame. Each test starts its search for a free X
 # display at its own number: an X server of the test before may still hold the socket of the
-# display it had (a new Xvfb on it fails and pvbatch meets the dying one).
+# display it had (a new Xvfb on it fails and pvbatch meets the dying one). The wrapper tries once
+# more, on another display, if pvbatch still finds its server gone.
 find_program(PVBATCH pvbatch)
 find_program(XVFB_RUN xvfb-run)
 if(PVBATCH AND XVFB_RUN)
   add_test(NAME paraview_taylor_plate_sph
-           COMMAND ${XVFB_RUN} -a -n 91 -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_check.py
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pvbatch_on_xvfb.sh ${XVFB_RUN} ${PVBATCH} 91
+                   ${CMAKE_CURRENT_SOURCE_DIR}/paraview_check.py
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_sph/taylor_plate_sph.pvd
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_sph/final_plastic_strain.png)
   set_tests_properties(paraview_taylor_plate_sph PROPERTIES FIXTURES_REQUIRED taylor_plate_sph
                        LABELS regression TIMEOUT 300)
   add_test(NAME paraview_taylor_plate_asph_ellipses
-           COMMAND ${XVFB_RUN} -a -n 93 -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_ellipses.py
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pvbatch_on_xvfb.sh ${XVFB_RUN} ${PVBATCH} 93
+                   ${CMAKE_CURRENT_SOURCE_DIR}/paraview_ellipses.py
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_asph/taylor_plate_asph.pvd
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_asph/final_ellipses.png)
   add_test(NAME paraview_plate_penetration_sph
-           COMMAND ${XVFB_RUN} -a -n 95 -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_penetration.py
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pvbatch_on_xvfb.sh ${XVFB_RUN} ${PVBATCH} 95
+                   ${CMAKE_CURRENT_SOURCE_DIR}/paraview_penetration.py
                    ${IMPACT_TEST_OUTPUT}/plate_penetration_sph/plate_penetration_sph.pvd
                    ${IMPACT_TEST_OUTPUT}/plate_penetration_sph/debris_cloud.png)
   set_tests_properties(paraview_plate_penetration_sph PROPERTIES
@@ -107,14 +111,16 @@ if(PVBATCH AND XVFB_RUN)
   set_tests_properties(paraview_taylor_plate_asph_ellipses PROPERTIES
                        FIXTURES_REQUIRED taylor_plate_asph LABELS regression TIMEOUT 300)
   add_test(NAME paraview_taylor_plate_hybrid
-           COMMAND ${XVFB_RUN} -a -n 97 -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_hybrid.py
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pvbatch_on_xvfb.sh ${XVFB_RUN} ${PVBATCH} 97
+                   ${CMAKE_CURRENT_SOURCE_DIR}/paraview_hybrid.py
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_hybrid/taylor_plate_hybrid.pvd
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_hybrid/final_hybrid.png)
   set_tests_properties(paraview_taylor_plate_hybrid PROPERTIES FIXTURES_REQUIRED taylor_plate_hybrid
                        LABELS regression TIMEOUT 300)
   foreach(run taylor_plate_fem taylor_bar_3d_fem)
     add_test(NAME paraview_${run}
-             COMMAND ${XVFB_RUN} -a -n 99 -e /dev/stdout ${PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_mesh.py
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pvbatch_on_xvfb.sh ${XVFB_RUN} ${PVBATCH} 99
+                     ${CMAKE_CURRENT_SOURCE_DIR}/paraview_mesh.py
                      ${IMPACT_TEST_OUTPUT}/${run}/${run}.pvd ${IMPACT_TEST_OUTPUT}/${run}/final_mesh.png)
     set_tests_properties(paraview_${run} PROPERTIES FIXTURES_REQUIRED ${run} LABELS regression TIMEOUT 300)
   endforeach()

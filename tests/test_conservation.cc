@@ -9,6 +9,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
 
 namespace {
 
@@ -77,4 +80,41 @@ TEST(Vacuum, ParticleWithoutNeighboursMovesBallistically) {
     EXPECT_EQ(p.rho[lone], 7850.0);
     EXPECT_EQ(p.v[lone], sph::Vec<2>(1000.0, -3000.0));
   }
+}
+
+TEST(Guard, TheNonFiniteGuardNamesTheFirstBadParticle) {
+  const auto sc = two_blocks(0.3, 0, true); // ASPH: the smoothing tensor is checked too
+  sph::ParticleSystem<2> sys(sc.materials, sc.sph, {}, problems::build_particles<2>(sc));
+  sys.initialise();
+  sys.advance(sys.stable_time_step().dt);
+  EXPECT_NO_THROW(sys.check_finite());
+  const auto good = sys.snapshot();
+  auto first_bad = [&](auto spoil) -> std::pair<long, std::string> {
+    auto s = good;
+    spoil(s.particles);
+    sys.restore(s);
+    try {
+      sys.check_finite();
+    } catch (const sph::StateError& e) {
+      return {e.particle(), e.what()};
+    }
+    return {-1, ""};
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto [i1, m1] = first_bad([&](auto& p) { p.e[150] = nan; });
+  EXPECT_EQ(i1, 150);
+  EXPECT_NE(m1.find("internal energy at particle 150"), std::string::npos) << m1;
+  // the lowest index is named, whatever comes first in the check's order of quantities
+  const auto [i2, m2] = first_bad([&](auto& p) {
+    p.H[200](0, 1) = nan;
+    p.x[90][0] = std::numeric_limits<double>::infinity();
+    p.rho[40] = 0;
+  });
+  EXPECT_EQ(i2, 40);
+  EXPECT_NE(m2.find("density at particle 40"), std::string::npos) << m2;
+  const auto [i3, m3] = first_bad([&](auto& p) { p.H[200](0, 1) = nan; });
+  EXPECT_EQ(i3, 200);
+  EXPECT_NE(m3.find("smoothing tensor at particle 200"), std::string::npos) << m3;
+  sys.restore(good);
+  EXPECT_NO_THROW(sys.check_finite());
 }

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace {
@@ -198,6 +199,44 @@ TEST(FemSolid, ElasticWaveInABarArrivesAtLOverCL) {
   // half-step velocity, the error is 1.5e2).
   EXPECT_LT(worst, 5e-5);
   EXPECT_GT(walls, row);
+}
+
+TEST(FemSolid, TheNonFiniteGuardNamesTheFirstBadElement) {
+  UniaxialBar bar(elastic(8930, 3940, 45e9), 0.1, 40, 1.0);
+  bar.solid.advance(bar.solid.stable_time_step().dt);
+  EXPECT_NO_THROW(bar.solid.check_finite());
+  const auto good = bar.solid.snapshot();
+  auto first_bad = [&](auto spoil) {
+    auto s = good;
+    spoil(s);
+    bar.solid.restore(s);
+    try {
+      bar.solid.check_finite();
+    } catch (const fem::ElementError& e) {
+      EXPECT_NE(std::string(e.what()).find("element " + std::to_string(e.element())),
+                std::string::npos);
+      return e.element();
+    }
+    return -1L;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(first_bad([&](auto& s) { s.e[17] = nan; }), 17);
+  EXPECT_EQ(first_bad([&](auto& s) { s.rho[5] = -1; }), 5);
+  EXPECT_EQ(first_bad([&](auto& s) { s.qp_s[4 * 30 + 2](1, 1) = nan; }), 30);
+  // a node belongs to two elements of the strip: the lower one is named, before a later element
+  const int node = bar.solid.cell_nodes(12)[1];
+  long lowest = 40;
+  for (std::size_t c = 0; c < bar.solid.n_cells(); ++c)
+    for (int k : bar.solid.cell_nodes(c))
+      if (k == node) lowest = std::min(lowest, long(c));
+  EXPECT_LE(lowest, 12);
+  EXPECT_EQ(first_bad([&](auto& s) {
+              s.v[std::size_t(node)][1] = std::numeric_limits<double>::infinity();
+              s.e[20] = nan;
+            }),
+            lowest);
+  bar.solid.restore(good);
+  EXPECT_NO_THROW(bar.solid.check_finite());
 }
 
 TEST(FemSolid, CopperPistonElasticPrecursorAndHel) {
