@@ -831,30 +831,27 @@ void ParticleSystem<dim>::check_finite() const {
   long first_bad = n;
 #pragma omp parallel for schedule(static) reduction(min : first_bad)
   for (long i = 0; i < n; ++i)
-    if (i < first_bad && !state_is_finite(std::size_t(i))) first_bad = i;
+    if (i < first_bad && bad_quantity(std::size_t(i))) first_bad = i;
   if (first_bad == n) return;
   const std::size_t i = std::size_t(first_bad);
-  const char* bad = nullptr;
-  if (!p_.x[i].allFinite()) bad = "position";
-  else if (!p_.v[i].allFinite()) bad = "velocity";
-  else if (!std::isfinite(p_.rho[i]) || !(p_.rho[i] > 0)) bad = "density";
-  else if (!std::isfinite(p_.e[i])) bad = "internal energy";
-  else if (!std::isfinite(p_.h[i]) || !(p_.h[i] > 0)) bad = "smoothing length";
-  else if (!p_.s[i].allFinite()) bad = "deviatoric stress";
-  else if (opt_.asph && !p_.H[i].allFinite()) bad = "smoothing tensor";
-  else bad = "pressure";
   std::ostringstream msg;
-  msg << "non-finite or non-physical " << bad << " at particle " << i << " (x = "
+  msg << "non-finite or non-physical " << bad_quantity(i) << " at particle " << i << " (x = "
       << p_.x[i].transpose() << ", rho = " << p_.rho[i] << ", e = " << p_.e[i] << ", h = " << p_.h[i]
       << ")";
   throw StateError(msg.str(), long(i));
 }
 
 template <int dim>
-bool ParticleSystem<dim>::state_is_finite(std::size_t i) const {
-  return p_.x[i].allFinite() && p_.v[i].allFinite() && std::isfinite(p_.rho[i]) && p_.rho[i] > 0 &&
-         std::isfinite(p_.e[i]) && std::isfinite(p_.h[i]) && p_.h[i] > 0 && p_.s[i].allFinite() &&
-         (!opt_.asph || p_.H[i].allFinite()) && std::isfinite(p_.p[i]);
+const char* ParticleSystem<dim>::bad_quantity(std::size_t i) const {
+  if (!p_.x[i].allFinite()) return "position";
+  if (!p_.v[i].allFinite()) return "velocity";
+  if (!std::isfinite(p_.rho[i]) || !(p_.rho[i] > 0)) return "density";
+  if (!std::isfinite(p_.e[i])) return "internal energy";
+  if (!std::isfinite(p_.h[i]) || !(p_.h[i] > 0)) return "smoothing length";
+  if (!p_.s[i].allFinite()) return "deviatoric stress";
+  if (opt_.asph && !p_.H[i].allFinite()) return "smoothing tensor";
+  if (!std::isfinite(p_.p[i])) return "pressure";
+  return nullptr;
 }
 
 template <int dim>

@@ -189,8 +189,9 @@ public:
 
 private:
   void evaluate_eos();
-  /// Particle i's state is finite and its density and smoothing length positive.
-  bool state_is_finite(std::size_t i) const;
+  /// The first of particle i's quantities that is non-finite (or a non-positive density or
+  /// smoothing length), or nullptr.
+  const char* bad_quantity(std::size_t i) const;
   /// Ghosts mirror the real particles within `reach` of a wall; the set is chosen on a rebuild
   /// and refreshed from its sources otherwise.
   void make_ghosts(bool rebuild, double reach);
