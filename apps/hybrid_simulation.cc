@@ -175,7 +175,8 @@ void HybridSimulation<dim>::run() {
   long step = 0, last_frame = -1;
   std::size_t logged = 0;
   std::ostringstream history;
-  history << "t_s,particles,elements_alive,conversions,kinetic_J,internal_J,walls_J,interface_work_J\n";
+  history << "t_s,particles,elements_alive,conversions,kinetic_J,internal_J,walls_J,"
+             "interface_work_J\n";
   std::string history_name = "history.csv", prefix = "particles", mesh_prefix = "mesh";
 
   hybrid_->initialise();

@@ -836,8 +836,8 @@ void ParticleSystem<dim>::check_finite() const {
   const std::size_t i = std::size_t(first_bad);
   std::ostringstream msg;
   msg << "non-finite or non-physical " << bad_quantity(i) << " at particle " << i << " (x = "
-      << p_.x[i].transpose() << ", rho = " << p_.rho[i] << ", e = " << p_.e[i] << ", h = " << p_.h[i]
-      << ")";
+      << p_.x[i].transpose() << ", rho = " << p_.rho[i] << ", e = " << p_.e[i]
+      << ", h = " << p_.h[i] << ")";
   throw StateError(msg.str(), long(i));
 }
 

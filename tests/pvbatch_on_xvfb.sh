@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # @file tests/pvbatch_on_xvfb.sh
-# @brief Runs a pvbatch script under a fresh X server (xvfb-run), searching for a free display from
-#        DISPLAY_NUMBER. If the server goes before ParaView connects (pvbatch then aborts with "bad X
-#        server connection", which says nothing of the picture), it tries once more on another
-#        display; any other failure is the test's.
+# @brief Runs a pvbatch script under a fresh X server (xvfb-run), searching for a free display
+#        from DISPLAY_NUMBER. If the server goes before ParaView connects (pvbatch then aborts
+#        with "bad X server connection", which says nothing of the picture), it tries once more
+#        on another display; any other failure is the test's.
 # usage: bash tests/pvbatch_on_xvfb.sh XVFB_RUN PVBATCH DISPLAY_NUMBER SCRIPT [ARGS...]
 set -u
 xvfb_run=$1 pvbatch=$2 display=$3

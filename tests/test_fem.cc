@@ -195,8 +195,8 @@ TEST(FemSolid, ElasticWaveInABarArrivesAtLOverCL) {
   // No viscosity. The rigid walls take energy (the first node row's inelastic stop, and the
   // contact's ringing thereafter: 4.2e-3 of the total with 400 elements); with what they took on
   // the books (Solid::totals), the leapfrog's energy is kept to 1.5e-5 with 200, 400 and 800
-  // elements (a node resting on a side wall takes nothing; booked as 1/2 m |q|^2 - 1/2 m |p|^2 of the
-  // half-step velocity, the error is 1.5e2).
+  // elements (a node resting on a side wall takes nothing; booked as 1/2 m |q|^2 - 1/2 m |p|^2
+  // of the half-step velocity, the error is 1.5e2).
   EXPECT_LT(worst, 5e-5);
   EXPECT_GT(walls, row);
 }

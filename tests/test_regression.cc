@@ -40,8 +40,9 @@ static void expect_taylor_plate(const nlohmann::json& s, double width_max, doubl
   EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), energy_max);
 }
 
-/// A meshed plate's bottom node row (1/134 of the mass, at 200 m/s) stops at the wall inelastically:
-/// the walls take at least its share of the kinetic energy (measured: 8.8e-3 FE, 8.7e-3 hybrid).
+/// A meshed plate's bottom node row (1/134 of the mass, at 200 m/s) stops at the wall
+/// inelastically: the walls take at least its share of the kinetic energy (measured: 8.8e-3 FE,
+/// 8.7e-3 hybrid).
 static void expect_wall_took_the_bottom_row(const nlohmann::json& s) {
   const double walls = s["conservation"]["walls_energy_rel"].get<double>();
   EXPECT_GT(walls, 1.0 / 134);
