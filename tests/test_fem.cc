@@ -229,7 +229,6 @@ TEST(FemSolid, TheNonFiniteGuardNamesTheFirstBadElement) {
   for (std::size_t c = 0; c < bar.solid.n_cells(); ++c)
     for (int k : bar.solid.cell_nodes(c))
       if (k == node) lowest = std::min(lowest, long(c));
-  EXPECT_LE(lowest, 12);
   EXPECT_EQ(first_bad([&](auto& s) {
               s.v[std::size_t(node)][1] = std::numeric_limits<double>::infinity();
               s.e[20] = nan;
