@@ -9,6 +9,7 @@
 #include "io/checkpoint.h"
 #include "io/output.h"
 #include "io/progress.h"
+#include "problems/builders.h"
 #include "problems/observables.h"
 
 #include <deal.II/base/data_out_base.h>
@@ -69,6 +70,11 @@ void make_mesh(const problems::BodySpec& b, dealii::Triangulation<dim>& tria) {
       throw std::invalid_argument(b.mesh_file + ": not a Gmsh mesh deal.II can read (" +
                                   std::string(e.what()).substr(0, 200) + ")");
     }
+    if (tria.n_active_cells() == 0) throw std::invalid_argument(b.mesh_file + ": no cells");
+    if (!tria.all_reference_cells_are_hyper_cube())
+      throw std::invalid_argument(b.mesh_file + ": the FE solid takes " +
+                                  (dim == 2 ? "quadrilaterals" : "hexahedra") +
+                                  " only (the mesh has triangles, tetrahedra, prisms or pyramids)");
     dealii::GridTools::scale(b.mesh_scale, tria);
     tria.refine_global(unsigned(b.refinements));
   } else {
@@ -102,6 +108,14 @@ std::unique_ptr<fem::Solid<dim>> build_solid(const problems::Scene& scene,
   auto solid = std::make_unique<fem::Solid<dim>>(scene.materials, options, walls);
   const auto& b = *meshed[0];
   make_mesh<dim>(b, solid->triangulation());
+  std::vector<std::array<double, 3>> nodes;
+  const auto& tria = solid->triangulation();
+  for (std::size_t k = 0; k < tria.n_vertices(); ++k)
+    if (tria.get_used_vertices()[k]) {
+      nodes.push_back({0.0, 0.0, 0.0});
+      for (int d = 0; d < dim; ++d) nodes.back()[std::size_t(d)] = tria.get_vertices()[k][d];
+    }
+  problems::check_in_front_of_walls(scene, std::size_t(&b - scene.bodies.data()), nodes, "node");
   for (const auto& cell : solid->triangulation().active_cell_iterators())
     cell->set_material_id(0);
   fem::Part<dim> part;
@@ -170,9 +184,7 @@ void FemSimulation<dim>::fill_summary(long steps, double t, double wall_s) {
 template <int dim>
 void FemSimulation<dim>::run() {
   if (scene_.threads > 0) omp_set_num_threads(scene_.threads);
-  fs::create_directories(fs::path(scene_.output_dir) / "frames");
-  if (!effective_prm_.empty())
-    io::write_atomically((fs::path(scene_.output_dir) / "parameters.prm").string(), effective_prm_);
+  io::make_run_directory(scene_.output_dir);
   const std::string summary_path = (fs::path(scene_.output_dir) / "summary.json").string();
   std::string base = scene_.name + (scene_.variant.empty() ? "" : "_" + scene_.variant);
   std::string history_name = "history.csv", frame_prefix = "mesh";
@@ -213,14 +225,17 @@ void FemSimulation<dim>::run() {
   };
 
   const std::string checkpoint_path = (fs::path(scene_.output_dir) / "checkpoint.h5").string();
-  auto checkpoint = [&] {
-    io::write_fem_checkpoint<dim>(checkpoint_path, {scene_.name, problems::to_string(scene_.method),
-                                                    t, step, solid_->snapshot()});
+  auto state = [&] {
+    return io::FemCheckpoint<dim>{scene_.name, problems::to_string(scene_.method), t, step,
+                                  solid_->snapshot()};
   };
+  auto checkpoint = [&] { io::write_fem_checkpoint<dim>(checkpoint_path, state()); };
+  io::FemCheckpoint<dim> held;
   solid_->initialise();
   if (!scene_.restart_file.empty()) {
     const auto c = io::read_fem_checkpoint<dim>(scene_.restart_file);
-    io::expect_checkpoint_of(c, scene_.restart_file, scene_.name, problems::to_string(scene_.method));
+    io::expect_checkpoint_of(c, scene_.restart_file, scene_.name,
+                             problems::to_string(scene_.method), scene_.end_time);
     solid_->restore(c.state);
     t = c.time;
     step = c.step;
@@ -228,11 +243,12 @@ void FemSimulation<dim>::run() {
     history_name = "history_restart_" + std::to_string(step) + ".csv";
     frame_prefix = "mesh_r" + std::to_string(step);
   }
+  io::write_parameters(scene_.output_dir, effective_prm_, step);
   initial_ = solid_->totals(); // conservation is measured from the start of this run
   frame();
   struct Loop {
     FemSimulation& sim;
-    std::function<void()> write_frame, write_checkpoint;
+    std::function<void()> write_frame, write_checkpoint, keep_state, write_kept;
     std::function<void(const std::string&)> write_error;
     StepLimit limit() const {
       const auto v = sim.solid_->stable_time_step();
@@ -242,13 +258,16 @@ void FemSimulation<dim>::run() {
     void check() const { sim.solid_->check_finite(); }
     void frame() { write_frame(); }
     void checkpoint() { write_checkpoint(); }
+    void hold() { keep_state(); }
     std::size_t count() const { return sim.solid_->n_cells(); }
     void stopped(const std::string& why) {
-      write_frame(); // the last state, for inspection, and a checkpoint of it
-      write_checkpoint();
+      write_frame(); // the bad state, for inspection; the checkpoint of the last good one held
+      write_kept();
       write_error(why);
     }
-  } loop{*this, frame, checkpoint, [&](const std::string& why) {
+  } loop{*this, frame, checkpoint, [&] { held = state(); },
+         [&] { io::write_fem_checkpoint<dim>(checkpoint_path, held); },
+         [&](const std::string& why) {
            fill_summary(step, t, wall());
            summary_.status = "error: " + why;
            io::write_summary(summary_path, summary_);

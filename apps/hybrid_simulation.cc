@@ -160,9 +160,7 @@ template <int dim>
 void HybridSimulation<dim>::run() {
   if (scene_.threads > 0) omp_set_num_threads(scene_.threads);
   const fs::path dir(scene_.output_dir);
-  fs::create_directories(dir / "frames");
-  if (!effective_prm_.empty())
-    io::write_atomically((dir / "parameters.prm").string(), effective_prm_);
+  io::make_run_directory(scene_.output_dir);
   const std::string summary_path = (dir / "summary.json").string();
   std::string base = scene_.name + (scene_.variant.empty() ? "" : "_" + scene_.variant);
   const auto start = std::chrono::steady_clock::now();
@@ -188,7 +186,8 @@ void HybridSimulation<dim>::run() {
   }
   if (!scene_.restart_file.empty()) {
     const auto c = io::read_hybrid_checkpoint<dim>(scene_.restart_file);
-    io::expect_checkpoint_of(c, scene_.restart_file, scene_.name, problems::to_string(scene_.method));
+    io::expect_checkpoint_of(c, scene_.restart_file, scene_.name,
+                             problems::to_string(scene_.method), scene_.end_time);
     solid_->restore(c.mesh);
     particles_->restore(c.particles, true);
     hybrid_->restore(c.coupling);
@@ -202,6 +201,7 @@ void HybridSimulation<dim>::run() {
     prefix = "particles_r" + std::to_string(step);
     mesh_prefix = "mesh_r" + std::to_string(step);
   }
+  io::write_parameters(scene_.output_dir, effective_prm_, step);
   io::FrameWriter writer(scene_.output_dir, base, prefix);
   initial_ = hybrid_->totals(); // conservation is measured from the start of this run
 
@@ -218,6 +218,7 @@ void HybridSimulation<dim>::run() {
     const std::string& history_name;
     const std::string& mesh_prefix;
     std::function<double()> wall;
+    io::HybridCheckpoint<dim> held{};
 
     StepLimit limit() const {
       const auto v = sim.hybrid_->stable_time_step();
@@ -252,17 +253,21 @@ void HybridSimulation<dim>::run() {
       sim.solid_->write_vtu((dir / name.str()).string(), t, step);
       writer.add_part(t, name.str(), 1);
     }
-    void checkpoint() const {
-      const fs::path dir(sim.scene_.output_dir);
-      io::write_hybrid_checkpoint<dim>(
-          (dir / "checkpoint.h5").string(),
-          {sim.scene_.name, problems::to_string(sim.scene_.method), t, step,
-           sim.particles_->snapshot(), sim.solid_->snapshot(), sim.hybrid_->snapshot()});
+    io::HybridCheckpoint<dim> state() const {
+      return {sim.scene_.name, problems::to_string(sim.scene_.method), t,
+              step, sim.particles_->snapshot(), sim.solid_->snapshot(),
+              sim.hybrid_->snapshot()};
     }
+    void write(const io::HybridCheckpoint<dim>& c) const {
+      const fs::path dir(sim.scene_.output_dir);
+      io::write_hybrid_checkpoint<dim>((dir / "checkpoint.h5").string(), c);
+    }
+    void checkpoint() const { write(state()); }
+    void hold() { held = state(); }
     std::size_t count() const { return sim.particles_->n_real() + sim.solid_->n_alive(); }
     void stopped(const std::string& why) {
-      frame(); // the last state, for inspection, and a checkpoint of it
-      checkpoint();
+      frame(); // the bad state, for inspection; the checkpoint of the last good one held
+      write(held);
       sim.fill_summary(step, t, wall(), pairs);
       sim.summary_.status = "error: " + why;
       io::write_summary(summary_path, sim.summary_);

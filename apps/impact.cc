@@ -54,6 +54,8 @@ int main(int argc, char** argv) {
     scene.quiet = quiet;
     scene.restart_file = restart;
     const auto summary = app::run_scene(scene, effective);
+    if (summary.status != "completed")
+      std::fprintf(stderr, "impact: %s: %s\n", scene_file.c_str(), summary.status.c_str());
     if (!quiet)
       std::fprintf(stderr, "impact: %s done in %.2f s, %ld steps; summary in %s/summary.json\n",
                    scene_file.c_str(), summary.wall_s, summary.steps, scene.output_dir.c_str());

@@ -34,6 +34,12 @@ inline void fill_run(io::RunSummary& s, const problems::Scene& scene, int dim, l
   s.end_time = t;
   s.wall_s = wall_s;
   s.threads = omp_get_max_threads();
+  if (t < scene.end_time * (1 - 1e-12) && steps >= scene.max_steps) {
+    std::ostringstream why;
+    why << "stopped at Time/Maximum steps = " << scene.max_steps << ", t = " << t
+        << " s of End time " << scene.end_time << " s";
+    s.status = why.str();
+  }
 }
 
 /// The relative conservation errors of a run into its summary: mass, momentum against the start's
@@ -60,25 +66,38 @@ struct StepLimit {
  *   void advance(double dt, double t, long step);  one step, ending at time t as step `step`
  *   void check();                            throws sph::StateError / fem::ElementError on a bad state
  *   void frame(); void checkpoint();         at their intervals (the model knows t and step)
+ *   void hold();                             keep (in memory) a checkpoint of the present state
  *   std::size_t count();                     particles or elements, for the progress line
- *   void stopped(const std::string& why);    the error path: last frame, checkpoint, summary
- * and sees t and step advance through the references it was given.
+ *   void stopped(const std::string& why);    the error path: a last frame of the bad state, the
+ *                                            held checkpoint written, the summary
+ * and sees t and step advance through the references it was given. The model holds the state at
+ * the start and every `hold_interval` steps once a check has passed, so a run that stops leaves
+ * a checkpoint of a good state at most that many steps back, from which a restart reproduces the
+ * failure (a restart continues bitwise).
  */
+constexpr long hold_interval = 100;
+
 template <class Model>
 StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, long& step,
                       io::Progress& progress) {
   StepLimit limit{0, "start", ""};
   double dt_first = 0;
   try {
+    model.hold(); // (the first state even if it fails its check: the input, reproduced)
     model.check();
     while (t < scene.end_time * (1 - 1e-12) && step < scene.max_steps) {
       limit = model.limit();
       if (dt_first == 0) dt_first = limit.dt; // the first step of this run (also after a restart)
       const double floor = std::max(scene.min_dt, scene.min_dt_fraction * dt_first);
-      if (!(limit.dt >= floor)) {
+      // (a zero step is below any floor: a first step of 0 would set the floor itself to 0)
+      if (!(limit.dt >= floor) || !(limit.dt > 0)) {
         std::ostringstream msg;
         msg << "the stable time step " << limit.dt << " s (" << limit.reason << " at "
-            << limit.where << ") fell below the floor " << floor << " s";
+            << limit.where << ") ";
+        if (limit.dt > 0)
+          msg << "fell below the floor " << floor << " s";
+        else
+          msg << "is not positive";
         throw sph::StateError(msg.str(), -1);
       }
       const double dt = std::min(limit.dt, scene.end_time - t);
@@ -86,6 +105,7 @@ StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, lon
       t += dt;
       ++step;
       model.check();
+      if (step % hold_interval == 0) model.hold();
       if (scene.frame_interval > 0 && step % scene.frame_interval == 0) model.frame();
       if (scene.checkpoint_interval > 0 && step % scene.checkpoint_interval == 0)
         model.checkpoint();

@@ -50,9 +50,7 @@ void Simulation<dim>::fill_summary(long steps, double t, double wall_s, double p
 template <int dim>
 void Simulation<dim>::run() {
   if (scene_.threads > 0) omp_set_num_threads(scene_.threads);
-  fs::create_directories(scene_.output_dir);
-  if (!effective_prm_.empty())
-    io::write_atomically((fs::path(scene_.output_dir) / "parameters.prm").string(), effective_prm_);
+  io::make_run_directory(scene_.output_dir);
   const std::string summary_path = (fs::path(scene_.output_dir) / "summary.json").string();
 
   const auto start = std::chrono::steady_clock::now();
@@ -94,20 +92,24 @@ void Simulation<dim>::run() {
   system_->initialise();
   if (!scene_.restart_file.empty()) {
     const auto c = io::read_checkpoint<dim>(scene_.restart_file);
-    io::expect_checkpoint_of(c, scene_.restart_file, scene_.name, problems::to_string(scene_.method));
+    io::expect_checkpoint_of(c, scene_.restart_file, scene_.name,
+                             problems::to_string(scene_.method), scene_.end_time);
     system_->restore(c.state);
     t = c.time;
     step = c.step;
     history_name = "history_restart_" + std::to_string(step) + ".csv";
   }
+  io::write_parameters(scene_.output_dir, effective_prm_, step);
   // a restarted run writes its own series beside the first one
   io::FrameWriter writer(scene_.output_dir,
                          step == 0 ? base : base + "_restart_" + std::to_string(step),
                          step == 0 ? "particles" : "particles_r" + std::to_string(step));
-  auto checkpoint = [&] {
-    io::write_checkpoint<dim>(checkpoint_path,
-                              {scene_.name, problems::to_string(scene_.method), t, step, system_->snapshot()});
+  auto state = [&] {
+    return io::Checkpoint<dim>{scene_.name, problems::to_string(scene_.method), t, step,
+                               system_->snapshot()};
   };
+  auto checkpoint = [&] { io::write_checkpoint<dim>(checkpoint_path, state()); };
+  io::Checkpoint<dim> held;
   initial_ = system_->totals(); // conservation is measured from the start of this run
   frame = [&] {
     if (last_frame == step) return;
@@ -119,7 +121,7 @@ void Simulation<dim>::run() {
   struct Loop {
     Simulation& sim;
     double& pairs;
-    std::function<void()> write_frame, write_checkpoint;
+    std::function<void()> write_frame, write_checkpoint, keep_state, write_kept;
     std::function<void(const std::string&)> write_error;
     StepLimit limit() const {
       const auto v = sim.system_->stable_time_step();
@@ -132,13 +134,16 @@ void Simulation<dim>::run() {
     void check() const { sim.system_->check_finite(); }
     void frame() { write_frame(); }
     void checkpoint() { write_checkpoint(); }
+    void hold() { keep_state(); }
     std::size_t count() const { return sim.system_->n_real(); }
     void stopped(const std::string& why) {
-      write_frame(); // the last state, for inspection, and a checkpoint of it
-      write_checkpoint();
+      write_frame(); // the bad state, for inspection; the checkpoint of the last good one held
+      write_kept();
       write_error(why);
     }
-  } loop{*this, pairs, frame, checkpoint, [&](const std::string& why) {
+  } loop{*this, pairs, frame, checkpoint, [&] { held = state(); },
+         [&] { io::write_checkpoint<dim>(checkpoint_path, held); },
+         [&](const std::string& why) {
            fill_summary(step, t, wall(), pairs);
            summary_.status = "error: " + why;
            io::write_summary(summary_path, summary_);

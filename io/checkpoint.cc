@@ -3,10 +3,12 @@
  * @brief HDF5 checkpoints (see checkpoint.h), with HDF5's C API.
  */
 #include "io/checkpoint.h"
+#include "io/output.h"
 
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <type_traits>
 #include <vector>
@@ -137,6 +139,13 @@ class Reader {
     if (!v.empty() &&
         H5Dread(set, native<typename L::Scalar>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
       fail("cannot read dataset " + name + " (truncated file?)");
+    // a state saved by a run is finite (infinities are kept as such: a dead element's step)
+    if constexpr (std::is_floating_point_v<typename L::Scalar>) {
+      const auto* x = reinterpret_cast<const typename L::Scalar*>(v.data());
+      for (std::size_t k = 0; k < v.size() * L::width; ++k)
+        if (std::isnan(x[k]))
+          fail("dataset " + name + " holds NaN in row " + std::to_string(k / L::width));
+    }
     return v;
   }
 
@@ -199,7 +208,7 @@ void write_file(const std::string& path, const char* format, const Header& h, Bo
     body(w);
     if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw CheckpointError("cannot flush " + tmp);
   }
-  std::filesystem::rename(tmp, path);
+  commit_file(tmp, path);
 }
 
 /// Open `path`, check it is a checkpoint of `format` (`what` names the kind in the error) and of

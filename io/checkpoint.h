@@ -13,6 +13,7 @@
 #include "fem/solid.h"
 #include "sph/particle_system.h"
 
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -24,13 +25,20 @@ public:
   using std::runtime_error::runtime_error;
 };
 
-/// Throws CheckpointError unless checkpoint `c`, read from `path`, is of this scene and method.
+/// Throws CheckpointError unless checkpoint `c`, read from `path`, is of this scene and method
+/// and lies before the scene's end time.
 template <class C>
 void expect_checkpoint_of(const C& c, const std::string& path, const std::string& scene,
-                          const std::string& method) {
+                          const std::string& method, double end_time) {
   if (c.scene != scene || c.method != method)
     throw CheckpointError(path + ": a checkpoint of " + c.scene + " (" + c.method + "), not of " +
                           scene + " (" + method + ")");
+  if (!(c.time < end_time * (1 - 1e-12))) {
+    std::ostringstream msg;
+    msg << path << ": the checkpoint is at t = " << c.time << " s, not before Time/End time = "
+        << end_time << " s: nothing to run";
+    throw CheckpointError(msg.str());
+  }
 }
 
 template <int dim>

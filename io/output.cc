@@ -37,9 +37,38 @@ void write_atomically(const std::string& path, const std::string& content) {
     std::ofstream out(tmp, std::ios::binary);
     out << content;
     out.close();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      throw std::runtime_error("cannot write " + tmp);
+    }
   }
-  fs::rename(tmp, path);
+  commit_file(tmp, path);
+}
+
+void commit_file(const std::string& tmp, const std::string& path) {
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error("cannot write " + path + " (" + ec.message() + ")");
+  }
+}
+
+void make_run_directory(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(fs::path(dir) / "frames", ec);
+  if (ec)
+    throw std::runtime_error("run directory " + dir + " (--output or Output/Directory): " +
+                             ec.message());
+}
+
+void write_parameters(const std::string& dir, const std::string& prm, long step) {
+  if (prm.empty()) return;
+  const std::string name =
+      step == 0 ? "parameters.prm" : "parameters_restart_" + std::to_string(step) + ".prm";
+  write_atomically((fs::path(dir) / name).string(), prm);
 }
 
 FrameWriter::FrameWriter(std::string dir, std::string basename, std::string prefix)
@@ -168,7 +197,7 @@ void FrameWriter::write(const sph::ParticleSystem<dim>& system, double time, lon
   writer->SetDataModeToBinary();
   writer->SetCompressorTypeToZLib();
   if (writer->Write() != 1) throw std::runtime_error("VTK could not write " + tmp);
-  fs::rename(tmp, final_path);
+  commit_file(tmp, final_path.string());
   (void)step;
 
   records_.push_back({time, name.str(), 0});

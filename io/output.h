@@ -14,8 +14,21 @@
 
 namespace io {
 
+/// Rename the finished temporary file `tmp` to `path`; if that fails, remove `tmp` and throw
+/// std::runtime_error naming `path` and why.
+void commit_file(const std::string& tmp, const std::string& path);
+
 /// Write `content` to `path` through a temporary file and a rename, so no reader sees half a file.
+/// Throws std::runtime_error naming `path` if it cannot (the temporary file removed).
 void write_atomically(const std::string& path, const std::string& content);
+
+/// Create the run directory `dir` and its frames/ folder, or throw naming it (--output,
+/// Output/Directory).
+void make_run_directory(const std::string& dir);
+
+/// The effective parameters into `dir`: parameters.prm, or after a restart at step `step`
+/// parameters_restart_<step>.prm (beside the first run's). Nothing if `prm` is empty.
+void write_parameters(const std::string& dir, const std::string& prm, long step);
 
 class FrameWriter {
 public:

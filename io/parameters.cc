@@ -11,8 +11,13 @@
 
 #include <cmath>
 #include <filesystem>
+#include <algorithm>
+#include <cctype>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 namespace io {
 
@@ -229,6 +234,82 @@ void declare_all(ParameterHandler& ph, const Counts& n) {
     declare_wall(ph);
     ph.leave_subsection();
   }
+}
+
+/**
+ * What ParameterHandler does not check in a scene file: a file that includes itself (directly or
+ * not), and a key set twice in one subsection (deal.II keeps the last silently; in a scene file it
+ * is a slip). Returns every subsection path that appears ("Body 1", "Material 1/Mie-Gruneisen"),
+ * so that a body, material or wall the counts ask for but the file never writes is an error, not a
+ * default. Follows deal.II's grammar: '#' starts a comment, a trailing '\' continues the line,
+ * keywords in either case, includes relative to the working directory.
+ */
+struct FileScan {
+  std::set<std::string> sections;
+  std::map<std::string, std::string> set_at; ///< "Section/Key" -> "file:line" of its first set
+};
+
+void scan_file(const std::string& file, FileScan& scan, std::vector<std::string>& including,
+               std::vector<std::string>& path) {
+  std::error_code ec;
+  const std::string id = std::filesystem::weakly_canonical(file, ec).string();
+  for (const auto& f : including)
+    if (f == id)
+      throw ParameterError(including.back() + ": includes " + file +
+                           ", which is already being read (an include cycle)");
+  std::ifstream in(file);
+  if (!in) throw ParameterError(including.back() + ": cannot open the included file " + file);
+  including.push_back(id);
+  const auto joined = [&] {
+    std::string out;
+    for (const auto& p : path) out += p + "/";
+    return out;
+  };
+  int number = 0;
+  for (std::string line, raw; std::getline(in, raw);) {
+    ++number;
+    line += raw;
+    if (!line.empty() && line.back() == '\\') {
+      line.pop_back();
+      continue;
+    }
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    std::istringstream words(line);
+    std::string word;
+    words >> word;
+    for (auto& ch : word) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    std::string rest;
+    std::getline(words, rest);
+    const auto trim = [](std::string t) {
+      const auto a = t.find_first_not_of(" \t\r"), b = t.find_last_not_of(" \t\r");
+      return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+    };
+    rest = trim(rest);
+    if (word == "subsection") {
+      path.push_back(rest);
+      scan.sections.insert(joined().substr(0, joined().size() - 1));
+    } else if (word == "end") {
+      if (!path.empty()) path.pop_back(); // an unbalanced end is deal.II's to report
+    } else if (word == "set") {
+      const std::string key = joined() + trim(rest.substr(0, rest.find('=')));
+      const std::string here = file + ":" + std::to_string(number);
+      const auto [at, fresh] = scan.set_at.emplace(key, here);
+      if (!fresh)
+        throw ParameterError(here + ": " + key + " is set a second time (first at " + at->second +
+                             ")");
+    } else if (word == "include") {
+      scan_file(rest, scan, including, path);
+    }
+    line.clear();
+  }
+  including.pop_back();
+}
+
+FileScan scan_scene_file(const std::string& file) {
+  FileScan scan;
+  std::vector<std::string> including, path;
+  scan_file(file, scan, including, path);
+  return scan;
 }
 
 /// The message of a deal.II exception, without its backtrace.
@@ -491,6 +572,7 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   if (!std::filesystem::is_regular_file(file))
     throw ParameterError(file + ": no such scene file");
 
+  const FileScan scan = scan_scene_file(file);
   // pass 1: the counts, ignoring everything else
   Counts n;
   {
@@ -503,6 +585,23 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
     n.bodies = int(ph.get_integer("Number of bodies"));
     n.walls = int(ph.get_integer("Number of walls"));
   }
+  if (n.bodies == 0) throw ParameterError(file + ": Number of bodies = 0: a scene needs a body");
+  // every body, material and wall the counts ask for is written in the file or set by --set
+  const std::tuple<const char*, const char*, int> counted[] = {
+      {"Material", "materials", n.materials},
+      {"Body", "bodies", n.bodies},
+      {"Wall", "walls", n.walls}};
+  for (const auto& [what, plural, count] : counted)
+    for (int k = 1; k <= count; ++k) {
+      const std::string section = what + (" " + std::to_string(k));
+      const bool overridden = std::any_of(overrides.begin(), overrides.end(), [&](const auto& o) {
+        return o.rfind(section + "/", 0) == 0;
+      });
+      if (!scan.sections.count(section) && !overridden)
+        throw ParameterError(file + ": Number of " + plural + " = " + std::to_string(count) +
+                             ", but the file has no subsection " + section +
+                             " (nor does any --set)");
+    }
 
   // pass 2: everything, strictly
   ParameterHandler ph;

@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
 #include <stdexcept>
 
 namespace problems {
@@ -22,6 +25,35 @@ std::string to_string(Method m) {
     return "hybrid";
   }
   return "unknown";
+}
+
+void check_in_front_of_walls(const Scene& scene, std::size_t body,
+                             const std::vector<std::array<double, 3>>& points, const char* what) {
+  if (points.empty()) return;
+  std::array<double, 3> lo = points[0], hi = points[0];
+  for (const auto& x : points)
+    for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], x[d]), hi[d] = std::max(hi[d], x[d]);
+  double extent = 0;
+  for (int d = 0; d < 3; ++d) extent = std::max(extent, hi[d] - lo[d]);
+  for (std::size_t w = 0; w < scene.walls.size(); ++w) {
+    const auto& wall = scene.walls[w];
+    double norm = 0;
+    for (int d = 0; d < scene.dim; ++d) norm += wall.normal[d] * wall.normal[d];
+    norm = std::sqrt(norm);
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      double dist = 0;
+      for (int d = 0; d < scene.dim; ++d)
+        dist += (points[k][d] - wall.point[d]) * wall.normal[d] / norm;
+      if (dist < -1e-9 * extent) {
+        std::ostringstream msg;
+        msg << scene.file << ": Body " << body + 1 << ": its " << what << " " << k << " at (";
+        for (int d = 0; d < scene.dim; ++d) msg << (d ? ", " : "") << points[k][d];
+        msg << ") lies " << -dist << " m behind Wall " << w + 1
+            << " (a body starts on the side its Normal points to)";
+        throw std::invalid_argument(msg.str());
+      }
+    }
+  }
 }
 
 double body_spacing(const BodySpec& body) {
@@ -116,11 +148,50 @@ void add_blast(const BodySpec& body, std::size_t first, sph::Particles<dim>& out
   double mass = 0;
   for (std::size_t i = first; i < out.size(); ++i)
     if (inside(i)) mass += out.m[i];
-  if (!(mass > 0))
-    throw std::invalid_argument("Blast radius " + std::to_string(body.blast_radius) +
-                                " m holds no particle of the body: make it larger than the spacing");
+  if (!(mass > 0)) {
+    std::ostringstream msg;
+    msg << "Blast radius " << body.blast_radius
+        << " m holds no particle of the body: make it larger than the spacing";
+    throw std::invalid_argument(msg.str());
+  }
   for (std::size_t i = first; i < out.size(); ++i)
     if (inside(i)) out.e[i] += body.blast_energy / mass;
+}
+
+/// Throws std::invalid_argument if two particles of different bodies lie closer than `closest`
+/// (half the finer spacing): overlapping bodies. Cells of that size, each particle against its own
+/// and the neighbouring cells.
+template <int dim>
+void check_apart(const Scene& scene, const sph::Particles<dim>& p,
+                 const std::vector<std::size_t>& body_of, double closest) {
+  if (p.size() == 0 || body_of.back() == body_of.front() || !(closest > 0)) return;
+  using Key = std::array<long long, dim>;
+  auto key_of = [&](const sph::Vec<dim>& x) {
+    Key k;
+    for (int d = 0; d < dim; ++d) k[std::size_t(d)] = (long long)std::floor(x[d] / closest);
+    return k;
+  };
+  std::map<Key, std::vector<std::size_t>> cells;
+  for (std::size_t i = 0; i < p.size(); ++i) cells[key_of(p.x[i])].push_back(i);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Key k = key_of(p.x[i]);
+    constexpr int around = dim == 1 ? 3 : dim == 2 ? 9 : 27; // the cell and its neighbours
+    for (int n = 0; n < around; ++n) {
+      Key q = k;
+      for (int d = 0, m = n; d < dim; ++d, m /= 3) q[std::size_t(d)] += m % 3 - 1;
+      const auto at = cells.find(q);
+      if (at == cells.end()) continue;
+      for (const std::size_t j : at->second)
+        if (body_of[j] > body_of[i] && (p.x[i] - p.x[j]).norm() < closest) {
+          std::ostringstream msg;
+          msg << scene.file << ": Body " << body_of[i] + 1 << " and Body " << body_of[j] + 1
+              << " overlap: particles at (" << p.x[i].transpose() << ") and ("
+              << p.x[j].transpose() << ") lie " << (p.x[i] - p.x[j]).norm()
+              << " m apart, under half the finer spacing";
+          throw std::invalid_argument(msg.str());
+        }
+    }
+  }
 }
 
 } // namespace
@@ -135,15 +206,25 @@ void add_body(const Scene& scene, const BodySpec& body, sph::Particles<dim>& out
 template <int dim>
 sph::Particles<dim> build_particles(const Scene& scene) {
   sph::Particles<dim> out;
+  std::vector<std::size_t> body_of;
+  double closest = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < scene.bodies.size(); ++k) {
     if (scene.bodies[k].meshed) continue;
+    const std::size_t first = out.size();
     try {
       add_body<dim>(scene, scene.bodies[k], out);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(scene.file + ": Body " + std::to_string(k + 1) + "/" + e.what());
     }
+    std::vector<std::array<double, 3>> points(out.size() - first, {0.0, 0.0, 0.0});
+    for (std::size_t i = first; i < out.size(); ++i)
+      for (int d = 0; d < dim; ++d) points[i - first][std::size_t(d)] = out.x[i][d];
+    check_in_front_of_walls(scene, k, points, "particle");
+    body_of.resize(out.size(), k);
+    closest = std::min(closest, 0.5 * body_spacing(scene.bodies[k]));
   }
   out.n_real = out.size();
+  check_apart(scene, out, body_of, closest);
   return out;
 }
 

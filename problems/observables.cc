@@ -40,6 +40,9 @@ double impact_end_void(const Scene& scene, const sph::Particles<2>& p) {
   }
   double best = 0;
   const double step = 0.25 * dx;
+  // a band over 1000 spacings wide (a run that stopped with particles flung away) is not the
+  // impact end: not measured
+  if (!(hi - lo < 1000 * dx)) return std::numeric_limits<double>::quiet_NaN();
   for (double y = 0; y <= 3 * dx; y += step)
     for (double x = lo; x <= hi; x += step) {
       double r = std::numeric_limits<double>::infinity();

@@ -98,7 +98,7 @@ void NeighbourSearch<dim>::search(const std::vector<Vec<dim>>& x, std::size_t n_
         msg << "neighbour search: particle " << i << " lies " << (x[i][d] - lo[d])
             << " m from the others along axis " << d << ", beyond " << max_cells
             << " search cells (or at a non-finite position)";
-        throw std::runtime_error(msg.str());
+        throw StateError(msg.str(), long(i));
       }
       cell[i][d] = static_cast<std::int64_t>(c) + reach_max; // the cells below stay >= 0
     }

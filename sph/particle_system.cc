@@ -227,7 +227,10 @@ void ParticleSystem<dim>::evaluate_eos() {
     try { // evaluate the first failing particle again, outside the threads, for its message
       materials_[p_.material[first_bad]].eos->evaluate(p_.rho[first_bad], p_.e[first_bad]);
     } catch (const materials::NonPhysicalState& e) {
-      throw StateError(e.what(), first_bad);
+      std::ostringstream msg;
+      msg << e.what() << " at particle " << first_bad << " (x = " << p_.x[first_bad].transpose()
+          << ")";
+      throw StateError(msg.str(), first_bad);
     }
   }
 }

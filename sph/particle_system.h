@@ -93,17 +93,6 @@ struct StageTimes {
   double total() const { return integrate + eos + neighbours + pairs + g_smoothing; }
 };
 
-/// A non-finite or non-physical state, with the particle that has it.
-class StateError : public std::runtime_error {
-public:
-  StateError(const std::string& what, long particle)
-      : std::runtime_error(what), particle_(particle) {}
-  long particle() const { return particle_; }
-
-private:
-  long particle_;
-};
-
 /// Everything a step depends on, so that a restart continues bitwise (see io/checkpoint.h).
 template <int dim>
 struct Snapshot {

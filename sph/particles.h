@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace sph {
@@ -112,6 +114,17 @@ struct Rates {
     eq_rate.resize(n);
   }
   void resize_tensor(std::size_t n) { dH.resize(n); }
+};
+
+/// A non-finite or non-physical state, with the particle that has it.
+class StateError : public std::runtime_error {
+public:
+  StateError(const std::string& what, long particle)
+      : std::runtime_error(what), particle_(particle) {}
+  long particle() const { return particle_; }
+
+private:
+  long particle_;
 };
 
 } // namespace sph

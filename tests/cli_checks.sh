@@ -33,5 +33,58 @@ if [ -f "$work/dt_floor/taylor_plate_sph.pvd" ] && grep -q '"status": "error' "$
 else
   echo "FAIL dt_floor_leaves_frame_and_summary"; fail=1
 fi
+
+# scene-file slips deal.II's reader lets through, and bodies a wall or a mesh cannot take
+small=(-q --set "Body 1/Particles=6, 20" --set "Time/End time=2e-6"
+       --set "Output/Write frames=false")
+printf 'include %s\n' "$work/self.prm" > "$work/self.prm"
+check include_cycle 2 "include cycle" "$impact" run "$work/self.prm" -q
+sed '/set CFL/p' "$scene" > "$work/twice.prm"
+check key_set_twice 2 "Time/CFL is set a second time" "$impact" run "$work/twice.prm" -q
+check missing_body 2 "no subsection Body 2" "$impact" run "$scene" -q --set "Number of bodies=2"
+check behind_wall 2 "behind Wall 1" "$impact" run "$scene" -q --set "Wall 1/Normal=0, -1"
+printf '%s\n' '$MeshFormat' '2.2 0 8' '$EndMeshFormat' '$Nodes' 4 '1 0 0 0' '2 0.01 0 0' \
+  '3 0 0.01 0' '4 0.01 0.01 0' '$EndNodes' '$Elements' 2 '1 2 2 0 1 1 2 3' '2 2 2 0 1 2 4 3' \
+  '$EndElements' > "$work/triangles.msh"
+check triangle_mesh 2 "quadrilaterals only" "$impact" run "$scene" -q --set Method=fem \
+  --set "Body 1/Shape=mesh_file" --set "Body 1/Mesh file=$work/triangles.msh"
+check output_is_a_file 2 "(--output or Output/Directory)" "$impact" run "$scene" -q \
+  --output "$work/self.prm"
+# a zero time step stops the run (it used to step at dt = 0 for ever)
+check zero_step 3 "is not positive" timeout 120 "$impact" run "$scene" "${small[@]}" \
+  --output "$work/zero_step" --set "Body 1/Specific internal energy=1e300"
+# a particle flung out of the search grid is a run that went bad, not bad input
+check runaway 3 "neighbour search: particle" "$impact" run "$scene" "${small[@]}" \
+  --output "$work/runaway" --set "Number of bodies=2" --set "Body 2/Lower corner=0.01, 0" \
+  --set "Body 2/Size=0.005, 0.005" --set "Body 2/Particles=3, 3" --set "Body 2/Velocity=1e12, 0"
+# a stopped run's checkpoint holds a good state: restarting from it meets the same failure
+# (overlapping bodies are refused first)
+check overlap 2 "overlap" "$impact" run "$scene" "${small[@]}" --set "Number of bodies=2" \
+  --set "Body 2/Lower corner=-0.002, 0.001" --set "Body 2/Size=0.002, 0.002" \
+  --set "Body 2/Particles=4, 4"
+bad=(--set "Body 1/Specific internal energy=-1e20")
+check eos_failure 3 "at particle" "$impact" run "$scene" "${small[@]}" "${bad[@]}" \
+  --output "$work/eos_failure"
+check eos_failure_again 3 "at particle" "$impact" run "$scene" "${small[@]}" "${bad[@]}" \
+  --output "$work/eos_again" --restart "$work/eos_failure/checkpoint.h5"
+if [ -s "$work/eos_failure.err" ] && diff <(grep "run stopped" "$work/eos_failure.err") \
+   <(grep "run stopped" "$work/eos_failure_again.err") > /dev/null; then
+  echo "ok   failure_checkpoint_reproduces_the_failure"; passed=$((passed + 1))
+else
+  echo "FAIL failure_checkpoint_reproduces_the_failure"; fail=1
+fi
+# restarts: one that cannot run leaves the run directory as it was
+check short_run 0 "Maximum steps = 3" "$impact" run "$scene" "${small[@]}" --output "$work/short" \
+  --set "Time/Maximum steps=3"
+cp "$work/short/parameters.prm" "$work/short_parameters.prm"
+check restart_past_end 2 "nothing to run" "$impact" run "$scene" "${small[@]}" \
+  --output "$work/short" --set "Time/End time=1e-8" --restart "$work/short/checkpoint.h5"
+check restart_mismatch 2 "the checkpoint has 120 particles" "$impact" run "$scene" "${small[@]}" \
+  --output "$work/short" --set "Body 1/Particles=7, 20" --restart "$work/short/checkpoint.h5"
+if cmp -s "$work/short/parameters.prm" "$work/short_parameters.prm"; then
+  echo "ok   refused_restart_keeps_parameters"; passed=$((passed + 1))
+else
+  echo "FAIL refused_restart_keeps_parameters"; fail=1
+fi
 echo "$passed passed, $fail failed"
 exit $fail

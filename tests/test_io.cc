@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 
 namespace fs = std::filesystem;
@@ -214,4 +215,15 @@ TEST(Checkpoint, TruncatedOrForeignFilesGetAClearError) {
   EXPECT_THROW(run_steps("asph", 10, (dir / "other").string(), good), io::CheckpointError);
   EXPECT_EQ(io::read_checkpoint<2>(good).step, 5);
   EXPECT_THROW(io::read_checkpoint<3>(good), io::CheckpointError);
+  // a NaN in the state (a file damaged, or written by hand) is refused when read, not steps later
+  auto c = io::read_checkpoint<2>(good);
+  c.state.particles.e[7] = std::numeric_limits<double>::quiet_NaN();
+  const std::string nan = (dir / "nan.h5").string();
+  io::write_checkpoint<2>(nan, c);
+  try {
+    io::read_checkpoint<2>(nan);
+    ADD_FAILURE() << "a checkpoint with a NaN energy was read";
+  } catch (const io::CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("NaN in row 7"), std::string::npos) << e.what();
+  }
 }
