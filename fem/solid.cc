@@ -216,7 +216,7 @@ void Solid<dim>::compute_forces(double dt) {
       div += L[q].trace() * det_mid * ref_weight_[q];
     }
     if (!(det_lo > 0)) {
-      bad[c] = 1;
+      bad[c] = 1; // inverted
       continue;
     }
     div /= volume_mid;
@@ -264,7 +264,7 @@ void Solid<dim>::compute_forces(double dt) {
       p_[c] = st.p;
       c_[c] = st.c;
     } catch (const materials::NonPhysicalState&) {
-      bad[c] = 1;
+      bad[c] = 2; // the EOS refused its density and energy
       continue;
     }
     volume_[c] = volume;
@@ -300,8 +300,12 @@ void Solid<dim>::compute_forces(double dt) {
     Vec<dim> centre = Vec<dim>::Zero();
     for (int a = 0; a < nodes_per_cell; ++a)
       centre += x_[cell_nodes_[first_bad][a]] / nodes_per_cell;
-    msg << "element " << first_bad << " (centre " << centre.transpose()
-        << ") inverted (non-positive Jacobian) or reached a non-physical state";
+    msg << "element " << first_bad << " (centre " << centre.transpose() << ") ";
+    if (bad[std::size_t(first_bad)] == 1)
+      msg << "inverted (non-positive Jacobian)";
+    else
+      msg << "reached a density and energy its EOS refuses (at the step's start rho = "
+          << rho_[first_bad] << " kg/m^3, e = " << e_[first_bad] << " J/kg)";
     throw ElementError(msg.str(), first_bad);
   }
   // nodal sums in a fixed order: the same for any number of threads
