@@ -9,10 +9,10 @@
 
 #include <deal.II/base/parameter_handler.h>
 
-#include <cmath>
-#include <filesystem>
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -238,15 +238,17 @@ void declare_all(ParameterHandler& ph, const Counts& n) {
 
 /**
  * What ParameterHandler does not check in a scene file: a file that includes itself (directly or
- * not), and a key set twice in one subsection (deal.II keeps the last silently; in a scene file it
- * is a slip). Returns every subsection path that appears ("Body 1", "Material 1/Mie-Gruneisen"),
+ * not), and a key set twice in one subsection of one file (deal.II keeps the last silently; in a
+ * scene file it is a slip; a file that sets a key its include set overrides it, as deal.II
+ * intends). Returns every subsection path that appears ("Body 1", "Material 1/Mie-Gruneisen"),
  * so that a body, material or wall the counts ask for but the file never writes is an error, not a
  * default. Follows deal.II's grammar: '#' starts a comment, a trailing '\' continues the line,
  * keywords in either case, includes relative to the working directory.
  */
 struct FileScan {
   std::set<std::string> sections;
-  std::map<std::string, std::string> set_at; ///< "Section/Key" -> "file:line" of its first set
+  /// "Section/Key" -> the file and line that last set it
+  std::map<std::string, std::pair<std::string, int>> set_at;
 };
 
 void scan_file(const std::string& file, FileScan& scan, std::vector<std::string>& including,
@@ -260,10 +262,10 @@ void scan_file(const std::string& file, FileScan& scan, std::vector<std::string>
   std::ifstream in(file);
   if (!in) throw ParameterError(including.back() + ": cannot open the included file " + file);
   including.push_back(id);
-  const auto joined = [&] {
+  const auto under_path = [&](const std::string& name) {
     std::string out;
     for (const auto& p : path) out += p + "/";
-    return out;
+    return out + name;
   };
   int number = 0;
   for (std::string line, raw; std::getline(in, raw);) {
@@ -286,17 +288,18 @@ void scan_file(const std::string& file, FileScan& scan, std::vector<std::string>
     };
     rest = trim(rest);
     if (word == "subsection") {
+      scan.sections.insert(under_path(rest));
       path.push_back(rest);
-      scan.sections.insert(joined().substr(0, joined().size() - 1));
     } else if (word == "end") {
       if (!path.empty()) path.pop_back(); // an unbalanced end is deal.II's to report
     } else if (word == "set") {
-      const std::string key = joined() + trim(rest.substr(0, rest.find('=')));
-      const std::string here = file + ":" + std::to_string(number);
-      const auto [at, fresh] = scan.set_at.emplace(key, here);
-      if (!fresh)
-        throw ParameterError(here + ": " + key + " is set a second time (first at " + at->second +
-                             ")");
+      const std::string key = under_path(trim(rest.substr(0, rest.find('='))));
+      const auto [at, fresh] = scan.set_at.try_emplace(key, file, number);
+      if (!fresh && at->second.first == file)
+        throw ParameterError(file + ":" + std::to_string(number) + ": " + key +
+                             " is set a second time (first at line " +
+                             std::to_string(at->second.second) + ")");
+      at->second = {file, number};
     } else if (word == "include") {
       scan_file(rest, scan, including, path);
     }

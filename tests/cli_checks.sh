@@ -41,6 +41,9 @@ printf 'include %s\n' "$work/self.prm" > "$work/self.prm"
 check include_cycle 2 "include cycle" "$impact" run "$work/self.prm" -q
 sed '/set CFL/p' "$scene" > "$work/twice.prm"
 check key_set_twice 2 "Time/CFL is set a second time" "$impact" run "$work/twice.prm" -q
+printf 'include %s\nsubsection Time\n  set CFL = 0.25\nend\n' "$scene" > "$work/over.prm"
+check include_then_override 0 "Maximum steps = 2" "$impact" run "$work/over.prm" "${small[@]}" \
+  --output "$work/over" --set "Time/Maximum steps=2"
 check missing_body 2 "no subsection Body 2" "$impact" run "$scene" -q --set "Number of bodies=2"
 check behind_wall 2 "behind Wall 1" "$impact" run "$scene" -q --set "Wall 1/Normal=0, -1"
 printf '%s\n' '$MeshFormat' '2.2 0 8' '$EndMeshFormat' '$Nodes' 4 '1 0 0 0' '2 0.01 0 0' \
