@@ -139,7 +139,7 @@ class Reader {
     if (!v.empty() &&
         H5Dread(set, native<typename L::Scalar>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
       fail("cannot read dataset " + name + " (truncated file?)");
-    // a state saved by a run is finite (infinities are kept as such: a dead element's step)
+    // a run saves no NaN (its guards stop it first): one here is a damaged or hand-made file
     if constexpr (std::is_floating_point_v<typename L::Scalar>) {
       const auto* x = reinterpret_cast<const typename L::Scalar*>(v.data());
       for (std::size_t k = 0; k < v.size() * L::width; ++k)
