@@ -12,6 +12,10 @@
 #include "problems/builders.h"
 #include "problems/observables.h"
 
+#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
+
 #include <omp.h>
 
 #include <chrono>
@@ -26,6 +30,32 @@ namespace app {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/// Throws std::invalid_argument if a particle of a particle body starts inside the mesh (bodies
+/// that overlap; touching is fine: the particle centres lie half a spacing inside their body).
+template <int dim>
+void expect_outside_mesh(const problems::Scene& scene, const dealii::Triangulation<dim>& tria,
+                         const sph::Particles<dim>& p) {
+  if (p.size() == 0) return;
+  const dealii::MappingQ1<dim> mapping;
+  const dealii::GridTools::Cache<dim> cache(tria, mapping);
+  const auto box = dealii::GridTools::compute_bounding_box(tria);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    dealii::Point<dim> x;
+    for (int d = 0; d < dim; ++d) x[d] = p.x[i][d];
+    if (!box.point_inside(x)) continue; // (the cell search is slow for a point outside the mesh)
+    const auto found = dealii::GridTools::find_active_cell_around_point(cache, x);
+    if (found.first == tria.end()) continue;
+    std::ostringstream msg;
+    msg << scene.file << ": a particle body overlaps the meshed body: the particle at ("
+        << p.x[i].transpose() << ") lies inside element " << found.first->active_cell_index();
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+} // namespace
+
 template <int dim>
 HybridSimulation<dim>::HybridSimulation(const problems::Scene& scene, std::string effective_prm)
     : scene_(scene), effective_prm_(std::move(effective_prm)) {
@@ -34,9 +64,10 @@ HybridSimulation<dim>::HybridSimulation(const problems::Scene& scene, std::strin
   solid_ = build_solid<dim>(scene_, fe);
   sph::SphOptions sph = scene_.sph;
   sph.asph = scene_.coupling.asph;
+  auto particles = problems::build_particles<dim>(scene_);
+  expect_outside_mesh(scene_, solid_->triangulation(), particles);
   particles_ = std::make_unique<sph::ParticleSystem<dim>>(
-      scene_.materials, sph, problems::build_walls<dim>(scene_),
-      problems::build_particles<dim>(scene_));
+      scene_.materials, sph, problems::build_walls<dim>(scene_), std::move(particles));
   coupling::HybridOptions opt;
   opt.criteria = {scene_.coupling.plastic_strain, scene_.coupling.jacobian_ratio,
                   scene_.coupling.time_step_ratio};

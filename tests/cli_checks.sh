@@ -60,6 +60,8 @@ check zero_step 3 "is not positive" timeout 120 "$impact" run "$scene" "${small[
 check runaway 3 "neighbour search: particle" "$impact" run "$scene" "${small[@]}" \
   --output "$work/runaway" --set "Number of bodies=2" --set "Body 2/Lower corner=0.01, 0" \
   --set "Body 2/Size=0.005, 0.005" --set "Body 2/Particles=3, 3" --set "Body 2/Velocity=1e12, 0"
+check overlap_mesh 2 "lies inside element" "$impact" run \
+  "$src/problems/plate_penetration/hybrid.prm" -q --set "Body 1/Centre=0, 0.001"
 # a stopped run's checkpoint holds a good state: restarting from it meets the same failure
 # (overlapping bodies are refused first)
 check overlap 2 "overlap" "$impact" run "$scene" "${small[@]}" --set "Number of bodies=2" \
