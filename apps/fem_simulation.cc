@@ -19,6 +19,7 @@
 
 #include <omp.h>
 
+#include <cctype>
 #include <chrono>
 #include <functional>
 #include <cmath>
@@ -66,9 +67,13 @@ void make_mesh(const problems::BodySpec& b, dealii::Triangulation<dim>& tria) {
     std::ifstream file(b.mesh_file);
     try {
       in.read_msh(file);
-    } catch (const std::exception& e) {
+    } catch (const dealii::ExceptionBase& e) { // its message without the banner and backtrace
+      std::ostringstream why;
+      e.print_info(why);
+      std::string text = why.str();
+      while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
       throw std::invalid_argument(b.mesh_file + ": not a Gmsh mesh deal.II can read (" +
-                                  std::string(e.what()).substr(0, 200) + ")");
+                                  text.substr(0, 300) + ")");
     }
     if (tria.n_active_cells() == 0) throw std::invalid_argument(b.mesh_file + ": no cells");
     if (!tria.all_reference_cells_are_hyper_cube())
@@ -107,7 +112,15 @@ std::unique_ptr<fem::Solid<dim>> build_solid(const problems::Scene& scene,
                                 " given): meshes of several bodies are not merged yet");
   auto solid = std::make_unique<fem::Solid<dim>>(scene.materials, options, walls);
   const auto& b = *meshed[0];
-  make_mesh<dim>(b, solid->triangulation());
+  const std::size_t body = std::size_t(&b - scene.bodies.data());
+  try {
+    make_mesh<dim>(b, solid->triangulation());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(scene.file + ": Body " + std::to_string(body + 1) + "/" +
+                                (b.shape == problems::BodySpec::Shape::mesh_file ? "Mesh file: "
+                                                                                  : "Shape: ") +
+                                e.what());
+  }
   std::vector<std::array<double, 3>> nodes;
   const auto& tria = solid->triangulation();
   for (std::size_t k = 0; k < tria.n_vertices(); ++k)
@@ -115,7 +128,7 @@ std::unique_ptr<fem::Solid<dim>> build_solid(const problems::Scene& scene,
       nodes.push_back({0.0, 0.0, 0.0});
       for (int d = 0; d < dim; ++d) nodes.back()[std::size_t(d)] = tria.get_vertices()[k][d];
     }
-  problems::check_in_front_of_walls(scene, std::size_t(&b - scene.bodies.data()), nodes, "node");
+  problems::check_in_front_of_walls(scene, body, nodes, "node");
   for (const auto& cell : solid->triangulation().active_cell_iterators())
     cell->set_material_id(0);
   fem::Part<dim> part;
