@@ -71,7 +71,8 @@ void make_mesh(const problems::BodySpec& b, dealii::Triangulation<dim>& tria) {
       std::ostringstream why;
       e.print_info(why);
       std::string text = why.str();
-      while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
+      while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
+        text.pop_back();
       throw std::invalid_argument(b.mesh_file + ": not a Gmsh mesh deal.II can read (" +
                                   text.substr(0, 300) + ")");
     }

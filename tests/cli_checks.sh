@@ -49,7 +49,8 @@ check behind_wall 2 "behind Wall 1" "$impact" run "$scene" -q --set "Wall 1/Norm
 printf '%s\n' '$MeshFormat' '2.2 0 8' '$EndMeshFormat' '$Nodes' 4 '1 0 0 0' '2 0.01 0 0' \
   '3 0 0.01 0' '4 0.01 0.01 0' '$EndNodes' '$Elements' 2 '1 2 2 0 1 1 2 3' '2 2 2 0 1 2 4 3' \
   '$EndElements' > "$work/triangles.msh"
-check triangle_mesh 2 "Body 1/Mesh file: .*quadrilaterals only" "$impact" run "$scene" -q --set Method=fem \
+check triangle_mesh 2 "Body 1/Mesh file: .*quadrilaterals only" "$impact" run "$scene" -q \
+  --set Method=fem \
   --set "Body 1/Shape=mesh_file" --set "Body 1/Mesh file=$work/triangles.msh"
 check output_is_a_file 2 "(--output or Output/Directory)" "$impact" run "$scene" -q \
   --output "$work/self.prm"
