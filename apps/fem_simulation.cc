@@ -8,6 +8,7 @@
 #include "apps/simulation.h"
 #include "io/checkpoint.h"
 #include "io/output.h"
+#include "io/parameters.h"
 #include "io/progress.h"
 #include "problems/builders.h"
 #include "problems/observables.h"
@@ -19,7 +20,6 @@
 
 #include <omp.h>
 
-#include <cctype>
 #include <chrono>
 #include <functional>
 #include <cmath>
@@ -67,14 +67,9 @@ void make_mesh(const problems::BodySpec& b, dealii::Triangulation<dim>& tria) {
     std::ifstream file(b.mesh_file);
     try {
       in.read_msh(file);
-    } catch (const dealii::ExceptionBase& e) { // its message without the banner and backtrace
-      std::ostringstream why;
-      e.print_info(why);
-      std::string text = why.str();
-      while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
-        text.pop_back();
+    } catch (const dealii::ExceptionBase& e) {
       throw std::invalid_argument(b.mesh_file + ": not a Gmsh mesh deal.II can read (" +
-                                  text.substr(0, 300) + ")");
+                                  io::message_of(e).substr(0, 300) + ")");
     }
     if (tria.n_active_cells() == 0) throw std::invalid_argument(b.mesh_file + ": no cells");
     if (!tria.all_reference_cells_are_hyper_cube())

@@ -315,14 +315,6 @@ FileScan scan_scene_file(const std::string& file) {
   return scan;
 }
 
-/// The message of a deal.II exception, without its backtrace.
-std::string message_of(const dealii::ExceptionBase& e) {
-  std::ostringstream out;
-  e.print_info(out);
-  std::string s = out.str();
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  return s;
-}
 
 /// Apply one "A/B/Key=value" override; throws ParameterError naming it.
 void apply_override(ParameterHandler& ph, const std::string& item) {
@@ -569,6 +561,14 @@ private:
 };
 
 } // namespace
+
+std::string message_of(const dealii::ExceptionBase& e) {
+  std::ostringstream out;
+  e.print_info(out);
+  std::string s = out.str();
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
 
 problems::Scene read_scene(const std::string& file, const std::vector<std::string>& overrides,
                            std::string* effective) {

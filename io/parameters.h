@@ -14,6 +14,10 @@
 #include <string>
 #include <vector>
 
+namespace dealii {
+class ExceptionBase;
+}
+
 namespace io {
 
 class ParameterError : public std::runtime_error {
@@ -27,6 +31,9 @@ public:
  */
 problems::Scene read_scene(const std::string& file, const std::vector<std::string>& overrides = {},
                            std::string* effective = nullptr);
+
+/// The message of a deal.II exception, without its banner and backtrace.
+std::string message_of(const dealii::ExceptionBase& e);
 
 /// The full parameter set with its documentation, for `impact params`.
 std::string describe_parameters();

@@ -44,6 +44,11 @@ check key_set_twice 2 "Time/CFL is set a second time" "$impact" run "$work/twice
 printf 'include %s\nsubsection Time\n  set CFL = 0.25\nend\n' "$scene" > "$work/over.prm"
 check include_then_override 0 "Maximum steps = 2" "$impact" run "$work/over.prm" "${small[@]}" \
   --output "$work/over" --set "Time/Maximum steps=2"
+if grep -q "set CFL *= 0.25" "$work/over/parameters.prm"; then
+  echo "ok   include_then_override_takes_the_override"; passed=$((passed + 1))
+else
+  echo "FAIL include_then_override_takes_the_override"; fail=1
+fi
 check missing_body 2 "no subsection Body 2" "$impact" run "$scene" -q --set "Number of bodies=2"
 check behind_wall 2 "behind Wall 1" "$impact" run "$scene" -q --set "Wall 1/Normal=0, -1"
 printf '%s\n' '$MeshFormat' '2.2 0 8' '$EndMeshFormat' '$Nodes' 4 '1 0 0 0' '2 0.01 0 0' \
