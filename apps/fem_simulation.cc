@@ -226,7 +226,9 @@ void FemSimulation<dim>::run() {
     std::ostringstream name;
     name << "frames/" << frame_prefix << "_" << std::setw(6) << std::setfill('0') << records.size()
          << ".vtu";
-    solid_->write_vtu((fs::path(scene_.output_dir) / name.str()).string(), t, step);
+    std::ostringstream vtu;
+    solid_->write_vtu(vtu, t, step);
+    io::write_atomically((fs::path(scene_.output_dir) / name.str()).string(), vtu.str());
     records.emplace_back(t, name.str());
     std::ostringstream pvd;
     dealii::DataOutBase::write_pvd_record(pvd, records);

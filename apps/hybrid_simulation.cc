@@ -281,7 +281,9 @@ void HybridSimulation<dim>::run() {
       writer.write(*sim.particles_, t, step);
       std::ostringstream name;
       name << "frames/" << mesh_prefix << "_" << std::setw(6) << std::setfill('0') << writer.frames() - 1 << ".vtu";
-      sim.solid_->write_vtu((dir / name.str()).string(), t, step);
+      std::ostringstream vtu;
+      sim.solid_->write_vtu(vtu, t, step);
+      io::write_atomically((dir / name.str()).string(), vtu.str());
       writer.add_part(t, name.str(), 1);
     }
     io::HybridCheckpoint<dim> state() const {

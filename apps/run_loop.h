@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <string>
 
@@ -77,6 +78,23 @@ struct StepLimit {
  */
 constexpr long hold_interval = 100;
 
+/// Say on stderr, before it runs, that a run will stop at `Time/Maximum steps` short of its end
+/// time if its steps stay as small as its first (moduli or a density out by orders of magnitude
+/// give a sound speed, and a step, that would take the run longer than anyone waits).
+inline void warn_of_step_budget(const problems::Scene& scene, const StepLimit& first, double t,
+                                long step) {
+  if (!(first.dt > 0)) return; // (stopped just below)
+  const double needed = double(step) + (scene.end_time - t) / first.dt;
+  if (needed <= double(scene.max_steps)) return;
+  std::ostringstream msg;
+  msg.precision(3);
+  msg << "warning: the first step, " << first.dt << " s (" << first.reason << " at " << first.where
+      << "), would take " << needed << " steps to reach End time " << scene.end_time
+      << " s: the run stops at Time/Maximum steps = " << scene.max_steps
+      << " before then unless its step grows\n";
+  std::fputs(msg.str().c_str(), stderr);
+}
+
 template <class Model>
 StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, long& step,
                       io::Progress& progress) {
@@ -87,7 +105,10 @@ StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, lon
     model.check();
     while (t < scene.end_time * (1 - 1e-12) && step < scene.max_steps) {
       limit = model.limit();
-      if (dt_first == 0) dt_first = limit.dt; // the first step of this run (also after a restart)
+      if (dt_first == 0) { // the first step of this run (also after a restart)
+        dt_first = limit.dt;
+        warn_of_step_budget(scene, limit, t, step);
+      }
       const double floor = std::max(scene.min_dt, scene.min_dt_fraction * dt_first);
       // (a zero step is below any floor: a first step of 0 would set the floor itself to 0)
       if (!(limit.dt >= floor) || !(limit.dt > 0)) {

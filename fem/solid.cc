@@ -17,8 +17,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -664,7 +662,7 @@ double Solid<dim>::mean_temperature(std::size_t c) const {
 }
 
 template <int dim>
-void Solid<dim>::write_vtu(const std::string& path, double time, long step) {
+void Solid<dim>::write_vtu(std::ostream& file, double time, long step) {
   // the mesh takes the nodes' present positions (the triangulation is only geometry for DataOut)
   for (const auto& cell : tria_.active_cell_iterators())
     for (unsigned a = 0; a < nodes_per_cell; ++a)
@@ -715,13 +713,7 @@ void Solid<dim>::write_vtu(const std::string& path, double time, long step) {
     out.add_data_vector(f, name, dealii::DataOut<dim>::type_cell_data);
   out.build_patches();
   out.set_flags(dealii::DataOutBase::VtkFlags(time, unsigned(step)));
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream file(tmp);
-    out.write_vtu(file);
-    if (!file) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
+  out.write_vtu(file);
 }
 
 template class Solid<2>;

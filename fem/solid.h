@@ -29,6 +29,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -205,8 +206,8 @@ class Solid {
   /// mass, and a node left without live elements has none.
   void remove_element(std::size_t c);
 
-  /// Write the mesh as it is now to `path` (VTU, deal.II DataOut), atomically.
-  void write_vtu(const std::string& path, double time, long step);
+  /// Write the mesh as it is now to `out` (VTU, deal.II DataOut); the caller commits the file.
+  void write_vtu(std::ostream& out, double time, long step);
 
  private:
   /// Per element: kinematics, stress update, EOS, element forces; then nodal sums. `dt` is the

@@ -5,11 +5,28 @@
 #include "io/progress.h"
 
 #include <cstdio>
+#include <string>
 
 namespace io {
 
 Progress::Progress(bool quiet, double end_time)
     : quiet_(quiet), end_time_(end_time), start_(std::chrono::steady_clock::now()), last_(start_) {}
+
+std::string format_duration(double s) {
+  char buf[32];
+  if (!(s >= 0)) return "?";
+  if (s < 120)
+    std::snprintf(buf, sizeof buf, "%.1f s", s);
+  else if (s < 7200)
+    std::snprintf(buf, sizeof buf, "%.1f min", s / 60);
+  else if (s < 2 * 86400)
+    std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+  else if (s < 1000 * 86400)
+    std::snprintf(buf, sizeof buf, "%.1f days", s / 86400);
+  else
+    std::snprintf(buf, sizeof buf, "%.1e years", s / (365.25 * 86400));
+  return buf;
+}
 
 void Progress::update(long step, double t, double dt, const std::string& reason,
                       std::size_t particles, bool force) {
@@ -19,8 +36,8 @@ void Progress::update(long step, double t, double dt, const std::string& reason,
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double eta = t > 0 ? elapsed * (end_time_ - t) / t : 0.0;
-  std::fprintf(stderr, "\rstep %8ld  t %.4e s  dt %.3e s (%s)  particles %zu  ETA %6.1f s   ", step,
-               t, dt, reason.c_str(), particles, eta > 0 ? eta : 0.0);
+  std::fprintf(stderr, "\rstep %8ld  t %.4e s  dt %.3e s (%s)  particles %zu  ETA %s   ", step, t,
+               dt, reason.c_str(), particles, format_duration(eta > 0 ? eta : 0.0).c_str());
   std::fflush(stderr);
   printed_ = true;
 }

@@ -9,6 +9,9 @@
 
 namespace io {
 
+/// A duration for people: "12.3 s", "4.5 min", "2.0 h", "3.1 days", "1.2e+140 years".
+std::string format_duration(double seconds);
+
 class Progress {
 public:
   Progress(bool quiet, double end_time);

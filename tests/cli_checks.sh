@@ -59,6 +59,14 @@ check triangle_mesh 2 "Body 1/Mesh file: .*quadrilaterals only" "$impact" run "$
   --set "Body 1/Shape=mesh_file" --set "Body 1/Mesh file=$work/triangles.msh"
 check output_is_a_file 2 "(--output or Output/Directory)" "$impact" run "$scene" -q \
   --output "$work/self.prm"
+mkdir -p "$work/fe_frame/frames/mesh_000000.vtu" # a mesh frame that cannot be written is named
+check fe_frame_unwritable 2 "cannot write .*mesh_000000.vtu (Is a directory)" "$impact" run \
+  "$src/problems/taylor_plate/fem.prm" -q --set "Time/End time=1e-7" --output "$work/fe_frame"
+if ls "$work/fe_frame/frames" | grep -q tmp; then
+  echo "FAIL fe_frame_unwritable_leaves_no_tmp"; fail=1
+else
+  echo "ok   fe_frame_unwritable_leaves_no_tmp"; passed=$((passed + 1))
+fi
 # a zero time step stops the run (it used to step at dt = 0 for ever)
 check zero_step 3 "is not positive" timeout 120 "$impact" run "$scene" "${small[@]}" \
   --output "$work/zero_step" --set "Body 1/Specific internal energy=1e300"
@@ -88,6 +96,11 @@ fi
 check short_run 0 "Maximum steps = 3" "$impact" run "$scene" "${small[@]}" --output "$work/short" \
   --set "Time/Maximum steps=3"
 cp "$work/short/parameters.prm" "$work/short_parameters.prm"
+# absurd in-range values: a shear modulus of 1e300 Pa gives a step of 1e-152 s; the run says at once
+# that it will not reach its end time
+check step_budget 0 "would take 5.7.e+145 steps to reach End time" "$impact" run "$scene" \
+  "${small[@]}" --output "$work/budget" --set "Material 1/Shear modulus=1e300" \
+  --set "Time/Maximum steps=5"
 check restart_past_end 2 "nothing to run" "$impact" run "$scene" "${small[@]}" \
   --output "$work/short" --set "Time/End time=1e-8" --restart "$work/short/checkpoint.h5"
 check restart_mismatch 2 "the checkpoint has 120 particles" "$impact" run "$scene" "${small[@]}" \

@@ -6,6 +6,7 @@
 #include "apps/simulation.h"
 #include "io/checkpoint.h"
 #include "io/parameters.h"
+#include "io/progress.h"
 
 #include <gtest/gtest.h>
 
@@ -122,6 +123,20 @@ TEST(Parameters, OverridesApplyAndAreChecked) {
   EXPECT_NE(error_of(taylor, {"no equals sign"}).find("no equals sign"), std::string::npos);
   EXPECT_DOUBLE_EQ(io::read_scene(taylor, {"SPH/Neighbour skin=0.3"}).sph.neighbour_skin, 0.3);
   EXPECT_NE(error_of(taylor, {"SPH/Neighbour skin=-1"}).find("Neighbour skin"), std::string::npos);
+}
+
+TEST(Parameters, ALaterOverrideOfAKeyWins) {
+  const auto sc = io::read_scene(taylor, {"Time/CFL=0.2", "Time/CFL=0.25"});
+  EXPECT_DOUBLE_EQ(sc.sph.cfl, 0.25);
+}
+
+TEST(Progress, DurationsReadInTheirUnits) {
+  EXPECT_EQ(io::format_duration(12.34), "12.3 s");
+  EXPECT_EQ(io::format_duration(300), "5.0 min");
+  EXPECT_EQ(io::format_duration(3 * 3600), "3.0 h");
+  EXPECT_EQ(io::format_duration(5 * 86400), "5.0 days");
+  EXPECT_EQ(io::format_duration(3.15576e7 * 2e140), "2.0e+140 years");
+  EXPECT_EQ(io::format_duration(std::numeric_limits<double>::quiet_NaN()), "?");
 }
 
 TEST(Parameters, EffectiveParametersAreComplete) {
