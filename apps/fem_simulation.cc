@@ -103,9 +103,10 @@ std::unique_ptr<fem::Solid<dim>> build_solid(const problems::Scene& scene,
   for (const auto& b : scene.bodies)
     if (b.meshed) meshed.push_back(&b);
   if (meshed.size() != 1)
-    throw std::invalid_argument("a scene has one meshed body for now (" +
-                                std::to_string(meshed.size()) +
-                                " given): meshes of several bodies are not merged yet");
+    throw std::invalid_argument(
+        scene.file + ": a scene has one meshed body for now (" + std::to_string(meshed.size()) +
+        " given; see Number of bodies and Body k/Discretisation): meshes of several bodies are "
+        "not merged yet");
   auto solid = std::make_unique<fem::Solid<dim>>(scene.materials, options, walls);
   const auto& b = *meshed[0];
   const std::size_t body = std::size_t(&b - scene.bodies.data());
@@ -247,7 +248,7 @@ void FemSimulation<dim>::run() {
     const auto c = io::read_fem_checkpoint<dim>(scene_.restart_file);
     io::expect_checkpoint_of(c, scene_.restart_file, scene_.name,
                              problems::to_string(scene_.method), scene_.end_time);
-    solid_->restore(c.state);
+    restore_from(scene_.restart_file, [&] { solid_->restore(c.state); });
     t = c.time;
     step = c.step;
     base += "_restart_" + std::to_string(step);

@@ -219,9 +219,25 @@ void HybridSimulation<dim>::run() {
     const auto c = io::read_hybrid_checkpoint<dim>(scene_.restart_file);
     io::expect_checkpoint_of(c, scene_.restart_file, scene_.name,
                              problems::to_string(scene_.method), scene_.end_time);
-    solid_->restore(c.mesh);
-    particles_->restore(c.particles, true);
-    hybrid_->restore(c.coupling);
+    restore_from(scene_.restart_file, [&] {
+      // the scene's particles (with any it converted at the start), then the checkpoint's
+      // conversions' own
+      auto made = [](const std::vector<coupling::ConversionEvent>& log) {
+        std::size_t n = 0;
+        for (const auto& e : log) n += std::size_t(e.particles);
+        return n;
+      };
+      const std::size_t expected =
+          particles_->n_real() - made(hybrid_->log()) + made(c.coupling.log);
+      if (c.particles.particles.n_real != expected)
+        throw std::invalid_argument(
+            "restart: the checkpoint has " + std::to_string(c.particles.particles.n_real) +
+            " particles, the scene's bodies and the checkpoint's conversions " +
+            std::to_string(expected));
+      solid_->restore(c.mesh);
+      particles_->restore(c.particles, true);
+      hybrid_->restore(c.coupling);
+    });
     t = c.time;
     step = c.step;
     logged = hybrid_->log().size();

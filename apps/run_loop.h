@@ -8,6 +8,7 @@
 
 #include "apps/simulation.h"
 #include "fem/solid.h"
+#include "io/checkpoint.h"
 #include "io/progress.h"
 #include "io/summary.h"
 #include "problems/scene.h"
@@ -78,6 +79,22 @@ struct StepLimit {
  */
 constexpr long hold_interval = 100;
 
+/// Restore a run from checkpoint `path` by `restore()`: a checkpoint the scene cannot take (its
+/// counts, mesh, bodies or materials differ) is a CheckpointError naming the file.
+template <class F>
+void restore_from(const std::string& path, F&& restore) {
+  try {
+    restore();
+  } catch (const std::invalid_argument& e) {
+    throw io::CheckpointError(path + ": " + e.what());
+  }
+}
+
+/// What limits the step, for the progress line: "CFL @particle 12".
+inline std::string where(const StepLimit& limit) {
+  return limit.where.empty() ? limit.reason : limit.reason + " @" + limit.where;
+}
+
 /// Say on stderr, before it runs, that a run will stop at `Time/Maximum steps` short of its end
 /// time if its steps stay as small as its first (moduli or a density out by orders of magnitude
 /// give a sound speed, and a step, that would take the run longer than anyone waits).
@@ -88,7 +105,7 @@ inline void warn_of_step_budget(const problems::Scene& scene, const StepLimit& f
   if (needed <= double(scene.max_steps)) return;
   std::ostringstream msg;
   msg.precision(3);
-  msg << "warning: the first step, " << first.dt << " s (" << first.reason << " at " << first.where
+  msg << "note: the first step, " << first.dt << " s (" << first.reason << " at " << first.where
       << "), would take " << needed << " steps to reach End time " << scene.end_time
       << " s: the run stops at Time/Maximum steps = " << scene.max_steps
       << " before then unless its step grows\n";
@@ -130,7 +147,7 @@ StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, lon
       if (scene.frame_interval > 0 && step % scene.frame_interval == 0) model.frame();
       if (scene.checkpoint_interval > 0 && step % scene.checkpoint_interval == 0)
         model.checkpoint();
-      progress.update(step, t, dt, limit.reason + " @" + limit.where, model.count());
+      progress.update(step, t, dt, where(limit), model.count());
     }
   } catch (const std::runtime_error& e) {
     const bool state = dynamic_cast<const sph::StateError*>(&e) != nullptr ||
@@ -142,7 +159,7 @@ StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, lon
     model.stopped(msg.str());
     throw RunError(msg.str());
   }
-  progress.update(step, t, limit.dt, limit.reason, model.count(), true);
+  progress.update(step, t, limit.dt, where(limit), model.count(), true);
   progress.finish();
   return limit;
 }

@@ -10,6 +10,7 @@
 
 #include "io/checkpoint.h"
 #include "io/output.h"
+#include "io/parameters.h"
 #include "io/progress.h"
 #include "problems/builders.h"
 #include "problems/observables.h"
@@ -94,7 +95,7 @@ void Simulation<dim>::run() {
     const auto c = io::read_checkpoint<dim>(scene_.restart_file);
     io::expect_checkpoint_of(c, scene_.restart_file, scene_.name,
                              problems::to_string(scene_.method), scene_.end_time);
-    system_->restore(c.state);
+    restore_from(scene_.restart_file, [&] { system_->restore(c.state); });
     t = c.time;
     step = c.step;
     history_name = "history_restart_" + std::to_string(step) + ".csv";
@@ -178,13 +179,29 @@ io::RunSummary run_in(const problems::Scene& scene, const std::string& prm, cons
 } // namespace
 
 io::RunSummary run_scene(const problems::Scene& scene, const std::string& effective_prm) {
-  switch (scene.method) {
-  case problems::Method::fem:
-    return run_in<FemSimulation, 2, 3>(scene, effective_prm, "fem");
-  case problems::Method::hybrid:
-    return run_in<HybridSimulation, 2, 3>(scene, effective_prm, "hybrid");
-  default:
-    return run_in<Simulation, 1, 2, 3>(scene, effective_prm, "sph");
+  // A state error that escapes the run loop (which turns its own into RunError) is the initial
+  // state's: bad input, named as such.
+  auto initial = [&](const char* what) {
+    return io::ParameterError(
+        scene.file + ": the initial state: " + what +
+        " (see the bodies' Material, Velocity and Specific internal energy, and the materials' "
+        "Density and equation of state)");
+  };
+  try {
+    switch (scene.method) {
+    case problems::Method::fem:
+      return run_in<FemSimulation, 2, 3>(scene, effective_prm, "fem");
+    case problems::Method::hybrid:
+      return run_in<HybridSimulation, 2, 3>(scene, effective_prm, "hybrid");
+    default:
+      return run_in<Simulation, 1, 2, 3>(scene, effective_prm, "sph");
+    }
+  } catch (const materials::NonPhysicalState& e) {
+    throw initial(e.what());
+  } catch (const sph::StateError& e) {
+    throw initial(e.what());
+  } catch (const fem::ElementError& e) {
+    throw initial(e.what());
   }
 }
 

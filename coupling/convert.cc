@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <string>
 
 namespace coupling {
 
@@ -77,7 +78,14 @@ sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,
     kinetic += 0.5 * p.m[q] * p.v[q].squaredNorm();
   const double kinetic_share = solid.kinetic_share(c);
   const double e = solid.internal_energy(c) + (kinetic_share - kinetic) / mass;
-  const auto st = mat.eos->evaluate(rho, e);
+  materials::EosState st;
+  try {
+    st = mat.eos->evaluate(rho, e);
+  } catch (const materials::NonPhysicalState& err) {
+    // a run error like any other element failure: the run loop writes its frame and checkpoint
+    throw fem::ElementError("converting element " + std::to_string(c) + ": " + err.what(),
+                            long(c));
+  }
   for (int q = 0; q < n_out; ++q) {
     p.rho[q] = rho;
     p.e[q] = e;

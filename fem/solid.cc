@@ -552,12 +552,14 @@ template <int dim>
 FemSnapshot<dim> Solid<dim>::snapshot() const {
   FemSnapshot<dim> s{x_,         v_,       a_,        v_mid_, volume_, rho_, e_,     p_,
                      c_,         jac_ratio_, dt_cell_, dt_cell0_, {},    {},   {},     m_,
-                     alive_,     f_ext_,     steps_,   wall_energy_};
+                     alive_,     f_ext_,     steps_,   wall_energy_, {}};
   for (const auto* h : qp_) {
     s.qp_s.push_back(h->s);
     s.qp_eps_p.push_back(h->eps_p);
     s.qp_T.push_back(h->T);
   }
+  for (const auto& nodes : cell_nodes_)
+    s.cell_nodes.insert(s.cell_nodes.end(), nodes.begin(), nodes.end());
   return s;
 }
 
@@ -581,6 +583,28 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   check(s.node_mass.size(), nn, "node masses");
   check(s.alive.size(), nc, "element flags");
   if (!s.f_ext.empty()) check(s.f_ext.size(), nn, "external forces");
+  // the same mesh: each element on the same nodes, with the same mass (a mesh of other
+  // subdivisions or size can have as many nodes and elements)
+  check(s.cell_nodes.size(), nc * nodes_per_cell, "element-node entries");
+  for (std::size_t c = 0; c < nc; ++c) {
+    auto fail = [&](const std::string& what) {
+      throw std::invalid_argument("restart: element " + std::to_string(c) + " " + what +
+                                  ": the checkpoint's mesh is not the scene's");
+    };
+    for (int a = 0; a < nodes_per_cell; ++a)
+      if (s.cell_nodes[c * nodes_per_cell + std::size_t(a)] != cell_nodes_[c][std::size_t(a)])
+        fail("joins other nodes");
+    // (a density or volume that is not positive and finite is the state's guard's to name)
+    const double m = s.rho[c] * s.volume[c];
+    if (std::isfinite(m) && s.rho[c] > 0 && s.volume[c] > 0 &&
+        !(std::abs(m - mass_[c]) <= 1e-9 * mass_[c]))
+      fail("has mass " + std::to_string(m) + " kg, in the scene " + std::to_string(mass_[c]));
+    if (s.alive[c] != 0 && s.alive[c] != 1) fail("has an alive flag other than 0 or 1");
+  }
+  for (std::size_t k = 0; k < nn; ++k)
+    if (!(s.node_mass[k] >= 0))
+      throw std::invalid_argument("restart: node " + std::to_string(k) + " has mass " +
+                                  std::to_string(s.node_mass[k]) + " in the checkpoint");
   x_ = s.x;
   v_ = s.v;
   a_ = s.a;

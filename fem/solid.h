@@ -102,6 +102,7 @@ struct FemSnapshot {
   std::vector<Vec<dim>> f_ext; ///< external nodal forces (empty: none)
   long steps = 0;
   double wall_energy = 0; ///< FemTotals::walls
+  std::vector<int> cell_nodes; ///< each element's nodes in turn: a restart's mesh must be this one
 };
 
 template <int dim>

@@ -364,7 +364,7 @@ Checkpoint<dim> read_checkpoint(const std::string& path) {
 }
 
 namespace {
-constexpr const char* fem_format_name = "impact-fem-checkpoint-2";
+constexpr const char* fem_format_name = "impact-fem-checkpoint-3";
 
 /// The datasets of an FE snapshot, by name, for writing and reading alike.
 template <int dim, class Visit>
@@ -387,6 +387,7 @@ void fem_fields(fem::FemSnapshot<dim>& s, Visit&& visit) {
   visit("nodes/m", s.node_mass);
   visit("elements/alive", s.alive);
   visit("nodes/f_ext", s.f_ext);
+  visit("elements/nodes", s.cell_nodes);
 }
 
 /// The datasets of an FE snapshot under `prefix` (and its step counter as an attribute).
@@ -424,7 +425,7 @@ FemCheckpoint<dim> read_fem_checkpoint(const std::string& path) {
 }
 
 namespace {
-constexpr const char* hybrid_format_name = "impact-hybrid-checkpoint-2";
+constexpr const char* hybrid_format_name = "impact-hybrid-checkpoint-3";
 const std::vector<std::string> criteria{"inverted", "plastic strain", "jacobian ratio", "time step",
                                         "at start"};
 using EventRow = Eigen::Matrix<double, 17, 1>;

@@ -33,6 +33,12 @@ void expect_checkpoint_of(const C& c, const std::string& path, const std::string
   if (c.scene != scene || c.method != method)
     throw CheckpointError(path + ": a checkpoint of " + c.scene + " (" + c.method + "), not of " +
                           scene + " (" + method + ")");
+  if (!(c.time >= 0) || c.step < 0) {
+    std::ostringstream msg;
+    msg << path << ": the checkpoint is at t = " << c.time << " s, step " << c.step
+        << ": neither may be negative";
+    throw CheckpointError(msg.str());
+  }
   if (!(c.time < end_time * (1 - 1e-12))) {
     std::ostringstream msg;
     msg << path << ": the checkpoint is at t = " << c.time << " s, not before Time/End time = "

@@ -149,7 +149,7 @@ struct Counts {
 void declare_all(ParameterHandler& ph, const Counts& n) {
   declare_counts(ph);
   ph.enter_subsection("Time");
-  ph.declare_entry("End time", "1e-4", Patterns::Double(0), "[s]");
+  ph.declare_entry("End time", "1e-4", Patterns::Double(0), "[s], > 0");
   ph.declare_entry("CFL", "0.3", Patterns::Double(1e-3, 1.0), "Courant number");
   ph.declare_entry("Maximum steps", "10000000", Patterns::Integer(1));
   ph.declare_entry("Minimum time step", "0", Patterns::Double(0),
@@ -643,6 +643,7 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
 
   ph.enter_subsection("Time");
   sc.end_time = ph.get_double("End time");
+  if (!(sc.end_time > 0)) throw ParameterError(file + ": Time/End time = 0: nothing to run");
   sc.sph.cfl = ph.get_double("CFL");
   sc.max_steps = ph.get_integer("Maximum steps");
   sc.min_dt = ph.get_double("Minimum time step");

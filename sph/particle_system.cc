@@ -896,7 +896,25 @@ void ParticleSystem<dim>::restore(const Snapshot<dim>& s, bool any_count) {
     throw std::invalid_argument("restart: the checkpoint has " + std::to_string(s.particles.size()) +
                                 " particles, the scene " + std::to_string(p_.n_real));
   if (s.particles.n_real > 0 && opt_.asph != !s.particles.H.empty())
-    throw std::invalid_argument("restart: the checkpoint and the scene differ in SPH / ASPH");
+    throw std::invalid_argument("restart: the checkpoint and the scene differ in SPH / ASPH (Method, or Coupling/Particle "
+        "method in a hybrid scene)");
+  const auto& q = s.particles;
+  for (std::size_t i = 0; i < q.n_real; ++i) {
+    auto fail = [&](const std::string& what) {
+      throw std::invalid_argument("restart: particle " + std::to_string(i) + " " + what);
+    };
+    if (q.material[i] < 0 || q.material[i] >= int(materials_.size()))
+      fail("has material " + std::to_string(q.material[i] + 1) + " in the checkpoint, but the "
+           "scene has " + std::to_string(materials_.size()) + " (Number of materials)");
+    if (!(q.m[i] > 0)) fail("has mass " + std::to_string(q.m[i]) + " in the checkpoint");
+    // the scene's own particles (a hybrid run appends those its conversions made) come first
+    if (i < p_.n_real && (q.material[i] != p_.material[i] ||
+                          !(std::abs(q.m[i] - p_.m[i]) <= 1e-9 * p_.m[i])))
+      fail("has mass " + std::to_string(q.m[i]) + " kg of material " +
+           std::to_string(q.material[i] + 1) + " in the checkpoint, " + std::to_string(p_.m[i]) +
+           " kg of material " + std::to_string(p_.material[i] + 1) +
+           " in the scene: the checkpoint's bodies are not the scene's");
+  }
   p_ = s.particles;
   r_ = s.rates;
   steps_ = s.steps;

@@ -92,19 +92,32 @@ if [ -s "$work/eos_failure.err" ] && diff <(grep "run stopped" "$work/eos_failur
 else
   echo "FAIL failure_checkpoint_reproduces_the_failure"; fail=1
 fi
+check initial_eos 2 "sph.prm: the initial state: Mie-Gruneisen EOS" "$impact" run "$scene" \
+  "${small[@]}" --set "Material 1/Mie-Gruneisen/Reference density=1000"
+check end_time_zero 2 "Time/End time = 0" "$impact" run "$scene" "${small[@]}" \
+  --set "Time/End time=0"
 # restarts: one that cannot run leaves the run directory as it was
 check short_run 0 "Maximum steps = 3" "$impact" run "$scene" "${small[@]}" --output "$work/short" \
   --set "Time/Maximum steps=3"
 cp "$work/short/parameters.prm" "$work/short_parameters.prm"
 # absurd in-range values: a shear modulus of 1e300 Pa gives a step of 1e-152 s; the run says at once
 # that it will not reach its end time
-check step_budget 0 "would take 5.7.e+145 steps to reach End time" "$impact" run "$scene" \
+check step_budget 0 "note: the first step.*would take 5.7.e+145 steps to reach End time" "$impact" run "$scene" \
   "${small[@]}" --output "$work/budget" --set "Material 1/Shear modulus=1e300" \
   --set "Time/Maximum steps=5"
 check restart_past_end 2 "nothing to run" "$impact" run "$scene" "${small[@]}" \
   --output "$work/short" --set "Time/End time=1e-8" --restart "$work/short/checkpoint.h5"
 check restart_mismatch 2 "the checkpoint has 120 particles" "$impact" run "$scene" "${small[@]}" \
   --output "$work/short" --set "Body 1/Particles=7, 20" --restart "$work/short/checkpoint.h5"
+check restart_other_bodies 2 "particle 0 has mass .* the checkpoint's bodies are not the scene's" \
+  "$impact" run "$scene" "${small[@]}" --output "$work/short" --set "Material 1/Density=7000" \
+  --restart "$work/short/checkpoint.h5"
+fem=$src/problems/taylor_plate/fem.prm
+check fem_short 0 "Maximum steps = 20" "$impact" run "$fem" -q --output "$work/fem_short" \
+  --set "Time/Maximum steps=20" --set "Output/Write frames=false"
+check restart_other_mesh 2 "checkpoint.h5: restart: element 0 joins other nodes" "$impact" run \
+  "$fem" -q --output "$work/fem_short" --set "Body 1/Elements=67, 20" \
+  --restart "$work/fem_short/checkpoint.h5"
 if cmp -s "$work/short/parameters.prm" "$work/short_parameters.prm"; then
   echo "ok   refused_restart_keeps_parameters"; passed=$((passed + 1))
 else
