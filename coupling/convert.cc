@@ -31,7 +31,7 @@ sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,
   Eigen::Matrix<double, dim, 1> momentum = Eigen::Matrix<double, dim, 1>::Zero();
   for (const auto& g : points) {
     mass += g.mass;
-    momentum += g.mass * g.v;
+    momentum += g.mass * g.v; // = the element's share of its nodes' momentum, exactly
   }
 
   sph::Particles<dim> p;
@@ -42,17 +42,27 @@ sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,
     return MatD(es.operatorSqrt());
   };
   if (n_out == nq) {
+    // one particle at the centre of each sub-cell, with its share of the element's mass by volume
+    // (the density is the element's), its Gauss point's stress and history, and the velocity
+    // there shifted by a common increment so that the particles take the nodes' momentum share
+    const auto cells = solid.sub_cells(c);
+    double volume = 0;
+    for (const auto& sc : cells) volume += sc.volume;
+    Eigen::Matrix<double, dim, 1> carried = Eigen::Matrix<double, dim, 1>::Zero();
     for (int q = 0; q < nq; ++q) {
-      const auto& g = points[q];
+      const auto& sc = cells[std::size_t(q)];
       const auto& h = solid.qp_history(c, q);
-      p.x[q] = g.x;
-      p.v[q] = g.v;
-      p.m[q] = g.mass;
+      p.x[q] = sc.x;
+      p.v[q] = sc.v;
+      p.m[q] = mass * sc.volume / volume;
+      carried += p.m[q] * sc.v;
       p.s[q] = h.s;
       p.eps_p[q] = h.eps_p;
       p.T[q] = h.T;
-      if (options.asph) p.H[q] = (0.5 * options.h_over_dx) * root(g.J);
+      if (options.asph) p.H[q] = (0.5 * options.h_over_dx) * root(sc.J);
     }
+    const Eigen::Matrix<double, dim, 1> shift = (momentum - carried) / mass;
+    for (int q = 0; q < nq; ++q) p.v[q] += shift;
   } else {
     // one particle: the Gauss points merged, with the element's momentum
     p.x[0].setZero();

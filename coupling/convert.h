@@ -1,19 +1,26 @@
 /**
  * @file coupling/convert.h
- * @brief Turning an element of the FE solid into particles (one per Gauss point, or one per
- *        element), conserving mass, momentum and energy exactly.
+ * @brief Turning an element of the FE solid into particles (one per sub-cell, or one per
+ *        element), conserving mass and momentum exactly, and energy by its books.
  *
- * Particle q of element c takes the Gauss point's position, the velocity interpolated from the
- * nodes, v_q = sum_a N_a(q) v_a, and the point's mass m_q = rho0 dV0_q. Since sum_q m_q N_a(q) is
- * the element's lumped mass at node a, the momentum the nodes lose is exactly what the particles
- * get. Interpolation smooths the velocity, so the particles' kinetic energy is at most the nodes'
- * share: the difference goes to the particles' internal energy, spread by mass. The particles keep
- * the element's density and specific energy and the point's deviatoric stress, plastic strain and
- * temperature, and remember the element (`origin`) and the time (`born`). SPH:
- * h = (h/dx) (m_q / rho)^(1/dim); ASPH: H = (h/dx) / 2 sqrt(J J^T), the element's deformed shape at
- * the point (each particle spans half the element along each reference axis), so a flattened
- * element gives flattened kernels. One particle per element: the Gauss points merged (mass-weighted
- * position, velocity, stress, plastic strain, temperature; H = (h/dx) sqrt(J J^T) of their mean J).
+ * Particle q of element c sits at the centre of sub-cell q (the element's half along every
+ * reference axis that holds Gauss point q: reference coordinates 1/4 and 3/4), so that on a
+ * regular mesh the particles of neighbouring elements make one uniform lattice of spacing half an
+ * element, on which the SPH sums hold a uniform stress. (At the Gauss points, 1/2 -+ 1/(2 sqrt 3),
+ * spacings alternate 0.58 and 0.42 of an element; there a uniform pressure pushes particles apart,
+ * and a block converted at 1 GPa lost 60 % of its pressure in 55 steps.) Its mass is the
+ * element's in proportion to the sub-cell's present volume (the element's density), its velocity
+ * the nodes' interpolated there, v_q = sum_a N_a(x_q) v_a, plus one shift common to the element's
+ * particles that gives them exactly the element's share of the nodes' momentum, sum_a m_a v_a.
+ * The particles' kinetic energy differs from the nodes' share (interpolation smooths the
+ * velocity): the difference goes to their internal energy, spread by mass, so the total is kept.
+ * The particles keep the element's density and specific energy and Gauss point q's deviatoric
+ * stress, plastic strain and temperature, and remember the element (`origin`) and the time
+ * (`born`). SPH: h = (h/dx) (m_q / rho)^(1/dim); ASPH: H = (h/dx) / 2 sqrt(J J^T), the element's
+ * deformed shape at the sub-cell's centre (each particle spans half the element along each
+ * reference axis), so a flattened element gives flattened kernels. One particle per element: the
+ * Gauss points merged (mass-weighted position, velocity, stress, plastic strain, temperature;
+ * H = (h/dx) sqrt(J J^T) of their mean J).
  */
 #pragma once
 

@@ -90,6 +90,25 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
       ref_value_[q][a] = q1.shape_value(a, gauss.point(q));
     }
   }
+  // sub-cell q: the half-cell (in every reference direction) that holds Gauss point q; its centre
+  // lies at 1/4 or 3/4 where the point lies at 1/2 -+ 1/(2 sqrt 3)
+  for (int q = 0; q < qpoints_per_cell; ++q) {
+    dealii::Point<dim> centre, lower;
+    for (int d = 0; d < dim; ++d) {
+      const bool upper = gauss.point(q)[d] > 0.5;
+      centre[d] = upper ? 0.75 : 0.25;
+      lower[d] = upper ? 0.5 : 0.0;
+    }
+    for (int a = 0; a < nodes_per_cell; ++a) {
+      sub_grad_[q][a] = to_eigen(q1.shape_grad(a, centre));
+      sub_value_[q][a] = q1.shape_value(a, centre);
+      for (int k = 0; k < qpoints_per_cell; ++k) {
+        dealii::Point<dim> xi = lower;
+        for (int d = 0; d < dim; ++d) xi[d] += 0.5 * gauss.point(k)[d];
+        sub_quad_grad_[q][k][a] = to_eigen(q1.shape_grad(a, xi));
+      }
+    }
+  }
 
   // nodes are the mesh's vertices
   const auto& vertices = tria_.get_vertices();
@@ -479,6 +498,33 @@ auto Solid<dim>::gauss_points(std::size_t c) const -> std::array<GaussPoint, qpo
       g.J += x_[k] * ref_grad_[q][a].transpose();
     }
     g.mass = qp_mass_[c][q];
+  }
+  return out;
+}
+
+template <int dim>
+auto Solid<dim>::sub_cells(std::size_t c) const -> std::array<SubCell, qpoints_per_cell> {
+  using MatD = Eigen::Matrix<double, dim, dim>;
+  std::array<SubCell, qpoints_per_cell> out;
+  for (int q = 0; q < qpoints_per_cell; ++q) {
+    auto& s = out[q];
+    s.x = Vec<dim>::Zero();
+    s.v = Vec<dim>::Zero();
+    s.J = MatD::Zero();
+    for (int a = 0; a < nodes_per_cell; ++a) {
+      const int k = cell_nodes_[c][a];
+      s.x += sub_value_[q][a] * x_[k];
+      s.v += sub_value_[q][a] * v_[k];
+      s.J += x_[k] * sub_grad_[q][a].transpose();
+    }
+    // the sub-cell's volume: its own Gauss rule, weights scaled by its share 2^-dim
+    s.volume = 0;
+    for (int g = 0; g < qpoints_per_cell; ++g) {
+      MatD J = MatD::Zero();
+      for (int a = 0; a < nodes_per_cell; ++a)
+        J += x_[cell_nodes_[c][a]] * sub_quad_grad_[q][g][a].transpose();
+      s.volume += J.determinant() * ref_weight_[g] / qpoints_per_cell;
+    }
   }
   return out;
 }

@@ -191,6 +191,17 @@ class Solid {
     Eigen::Matrix<double, dim, dim> J;
   };
   std::array<GaussPoint, qpoints_per_cell> gauss_points(std::size_t c) const;
+  /// What the element's 2^dim sub-cells (its halves along each reference axis: a quad's quarters)
+  /// hold at their centres, in the Gauss points' order (sub-cell q holds Gauss point q): position,
+  /// velocity interpolated from the nodes, the Jacobian of the reference map, and the sub-cell's
+  /// present volume (exact: 2^dim Gauss points in each). On a regular mesh the centres make a
+  /// uniform lattice of spacing half an element, across elements too; the Gauss points do not.
+  struct SubCell {
+    Vec<dim> x, v;
+    double volume;
+    Eigen::Matrix<double, dim, dim> J;
+  };
+  std::array<SubCell, qpoints_per_cell> sub_cells(std::size_t c) const;
   /// Element c's share of the nodes' kinetic energy (in the form totals() counts).
   double kinetic_share(std::size_t c) const;
   /// Element c's share of the nodes' momentum (its lumped masses there times their velocities).
@@ -239,6 +250,11 @@ class Solid {
   std::array<std::array<Vec<dim>, nodes_per_cell>, qpoints_per_cell> ref_grad_;
   std::array<std::array<double, nodes_per_cell>, qpoints_per_cell> ref_value_;
   std::array<double, qpoints_per_cell> ref_weight_;
+  // the same at the sub-cells' centres, and the gradients at the Gauss points of each sub-cell
+  std::array<std::array<Vec<dim>, nodes_per_cell>, qpoints_per_cell> sub_grad_;
+  std::array<std::array<double, nodes_per_cell>, qpoints_per_cell> sub_value_;
+  std::array<std::array<std::array<Vec<dim>, nodes_per_cell>, qpoints_per_cell>, qpoints_per_cell>
+      sub_quad_grad_;
 
   // nodes (the mesh's vertices)
   std::vector<Vec<dim>> x_, v_, a_;

@@ -1,7 +1,8 @@
 /**
  * @file tests/test_hybrid_scenes.cc
  * @brief Hybrid scenes through the scene reader and the run loop: the Taylor plate's mesh
- *        converted whole at t = 0 behaves like the same plate built as particles.
+ *        converted whole at t = 0 behaves like the same plate built as particles, and keeps a
+ *        uniform stress.
  */
 #include "apps/simulation.h"
 #include "io/checkpoint.h"
@@ -40,8 +41,10 @@ double observable(const io::RunSummary& s, const std::string& name) {
 
 TEST(HybridScenes, MeshConvertedAtStartBehavesLikeParticles) {
   // 20 us of the impact: the plate of 20 x 67 elements converted at t = 0 into 4 ASPH particles
-  // per element (on the Gauss points), against the ASPH plate of 40 x 134 particles; and into one
-  // particle per element (on the centroids), against the ASPH scene's own 20 x 67 lattice
+  // per element (at the sub-cells' centres: a lattice of half an element), against the ASPH plate
+  // of 40 x 134 particles; and into one particle per element (on the centroids), against the ASPH
+  // scene's own 20 x 67 lattice. Both are the same lattices, masses and kernels: equal to 1e-6.
+  // (When the 4 particles sat on the Gauss points, the first pair differed by 0.5 %.)
   const std::vector<std::string> common{"Time/End time=2e-5", "Output/Write frames=false"};
   auto with = [&](std::vector<std::string> more) {
     more.insert(more.end(), common.begin(), common.end());
@@ -61,8 +64,38 @@ TEST(HybridScenes, MeshConvertedAtStartBehavesLikeParticles) {
     std::printf("%s: particles %.5f cm, converted %.5f cm; particles %.5f cm, converted %.5f cm\n",
                 q, 100 * observable(fine, q), 100 * observable(gauss, q),
                 100 * observable(coarse, q), 100 * observable(centroid, q));
-    EXPECT_NEAR(observable(gauss, q), observable(fine, q), 0.01 * observable(fine, q)) << q;
-    EXPECT_NEAR(observable(centroid, q), observable(coarse, q), 0.01 * observable(coarse, q)) << q;
+    EXPECT_NEAR(observable(gauss, q), observable(fine, q), 1e-6 * observable(fine, q)) << q;
+    EXPECT_NEAR(observable(centroid, q), observable(coarse, q), 1e-6 * observable(coarse, q)) << q;
+  }
+}
+
+TEST(HybridScenes, ConversionKeepsAUniformStress) {
+  // the plate at rest at 0.99 GPa (e = 70 kJ/kg), converted at t = 0 into 4 particles per element,
+  // SPH and ASPH: 0.5 us on, before the release from the free sides (c_L ~ 5.9 km/s, 2.8 mm away)
+  // reaches |x| < 1 mm, the interior keeps its pressure. With the particles on the Gauss points
+  // (spacings 0.58 and 0.42 of an element) it fell to 0.37 GPa.
+  for (const char* method : {"sph", "asph"}) {
+    const std::string out = std::string("uniform_stress_") + method;
+    run("hybrid",
+        {"Body 1/Velocity=0, 0", "Body 1/Specific internal energy=70000",
+         "Coupling/Convert at start=true", std::string("Coupling/Particle method=") + method,
+         "Time/End time=5e-7", "Output/Write frames=false"},
+        out);
+    const auto c = io::read_hybrid_checkpoint<2>((dir / out / "checkpoint.h5").string());
+    const auto& p = c.particles.particles;
+    double p0 = 0, sum = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < p.n_real; ++i) {
+      p0 = std::max(p0, p.p[i]);
+      if (std::abs(p.x[i][0]) < 1e-3 && p.x[i][1] > 10e-3 && p.x[i][1] < 15e-3) {
+        sum += p.p[i];
+        ++n;
+      }
+    }
+    ASSERT_GT(n, 100);
+    std::printf("%s: interior pressure %.4e Pa, the largest %.4e Pa\n", method, sum / n, p0);
+    EXPECT_GT(p0, 0.99e9);
+    EXPECT_GT(sum / n, 0.97 * 0.9946e9) << method;
   }
 }
 
