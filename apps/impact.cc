@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   try {
     std::string effective;
     problems::Scene scene = io::read_scene(scene_file, overrides, &effective);
+    for (const auto& note : scene.notes) std::fprintf(stderr, "impact: note: %s\n", note.c_str());
     if (!output_dir.empty()) scene.output_dir = output_dir;
     scene.threads = threads;
     scene.quiet = quiet;

@@ -170,7 +170,8 @@ void declare_all(ParameterHandler& ph, const Counts& n) {
                    "hybrid: convert an element whose stable step falls below this fraction of its "
                    "initial one; 0: off (inverted elements always convert)");
   ph.declare_entry("Particles per element", "0", Patterns::Integer(0, 8),
-                   "hybrid: 1, or 2^dim (one per Gauss point); 0: 2^dim");
+                   "hybrid: 1, or 2^dim (one per sub-cell: the element's halves along each axis); "
+                   "0: 2^dim");
   ph.declare_entry("Convert at start", "false", Patterns::Bool(),
                    "hybrid: convert the whole mesh at t = 0 (to compare with a particle run)");
   ph.leave_subsection();
@@ -705,6 +706,35 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
     throw ParameterError(file + ": the bodies make about " + std::to_string(long(particles)) +
                          " particles, more than Time/Maximum particles = " +
                          std::to_string(sc.max_particles));
+
+  // keys set (in the file or by --set) that this method does not read: a slip, or a scene
+  // switched to another method, said but not refused
+  {
+    std::set<std::string> keys;
+    for (const auto& [key, at] : scan.set_at) keys.insert(key);
+    for (const auto& o : overrides) keys.insert(o.substr(0, o.find('=')));
+    const bool particles = sc.method != problems::Method::fem;
+    const bool asph = particles && sc.sph.asph;
+    const std::set<std::string> asph_only{"SPH/G smoothing interval", "SPH/H update",
+                                          "SPH/Ideal H blend", "SPH/Maximum anisotropy"};
+    const std::string method = ph.get("Method");
+    for (const auto& key : keys) {
+      const std::string section = key.substr(0, key.find('/'));
+      std::string who;
+      if (section == "Coupling" && sc.method != problems::Method::hybrid)
+        who = "Method = " + method;
+      else if (section == "FEM" && sc.method != problems::Method::fem &&
+               sc.method != problems::Method::hybrid)
+        who = "Method = " + method;
+      else if (section == "SPH" && !particles)
+        who = "Method = fem";
+      else if (asph_only.count(key) && !asph)
+        who = sc.method == problems::Method::hybrid ? "Coupling/Particle method = sph"
+                                                   : "Method = " + method;
+      if (!who.empty())
+        sc.notes.push_back(file + ": " + key + " is set, but " + who + " does not use it");
+    }
+  }
 
   if (effective) {
     std::ostringstream out;

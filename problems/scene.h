@@ -82,6 +82,8 @@ struct Scene {
   long frame_interval = 0; ///< steps between frames; 0 writes the first and last only
   long checkpoint_interval = 0; ///< steps between checkpoints; 0: at the end (and on a stop) only
   std::string restart_file;     ///< continue from this checkpoint
+  /// What the reader noticed and let pass: keys set that this scene's method does not use
+  std::vector<std::string> notes;
   bool write_frames = true;
   int threads = 0; ///< 0: OpenMP's default
   bool quiet = false;

@@ -92,6 +92,10 @@ if [ -s "$work/eos_failure.err" ] && diff <(grep "run stopped" "$work/eos_failur
 else
   echo "FAIL failure_checkpoint_reproduces_the_failure"; fail=1
 fi
+check unused_key 0 "note: .*Coupling/Plastic strain limit is set, but Method = fem does not use it" \
+  "$impact" run "$src/problems/taylor_plate/fem.prm" -q --output "$work/unused_key" \
+  --set "Time/Maximum steps=2" --set "Output/Write frames=false" \
+  --set "Coupling/Plastic strain limit=0.1"
 check initial_eos 2 "sph.prm: the initial state: Mie-Gruneisen EOS" "$impact" run "$scene" \
   "${small[@]}" --set "Material 1/Mie-Gruneisen/Reference density=1000"
 check end_time_zero 2 "Time/End time = 0" "$impact" run "$scene" "${small[@]}" \

@@ -130,6 +130,27 @@ TEST(Parameters, ALaterOverrideOfAKeyWins) {
   EXPECT_DOUBLE_EQ(sc.sph.cfl, 0.25);
 }
 
+TEST(Parameters, KeysTheMethodDoesNotUseAreNoted) {
+  const auto fem = std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_plate/fem.prm";
+  const auto sc = io::read_scene(fem, {"Coupling/Plastic strain limit=0.1"});
+  ASSERT_EQ(sc.notes.size(), 1u);
+  EXPECT_NE(sc.notes[0].find("Coupling/Plastic strain limit is set, but Method = fem"),
+            std::string::npos);
+  const auto sph = io::read_scene(taylor, {"SPH/G smoothing interval=1", "FEM/Linear viscosity=0"});
+  EXPECT_EQ(sph.notes.size(), 2u);
+  // the scenes the project ships set nothing their method ignores, but the Sod and Noh scenes'
+  // G smoothing, set for their runs with --set Method=asph
+  for (const auto& entry : fs::recursive_directory_iterator(std::string(IMPACT_SOURCE_DIR) +
+                                                            "/problems"))
+    if (entry.path().extension() == ".prm") {
+      const auto s = io::read_scene(entry.path().string());
+      for (const auto& note : s.notes)
+        EXPECT_NE(note.find("SPH/G smoothing interval is set, but Method = sph"),
+                  std::string::npos)
+            << note;
+    }
+}
+
 TEST(Progress, DurationsReadInTheirUnits) {
   EXPECT_EQ(io::format_duration(12.34), "12.3 s");
   EXPECT_EQ(io::format_duration(300), "5.0 min");
