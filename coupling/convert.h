@@ -42,7 +42,7 @@ struct Transfer {
 struct ConvertOptions {
   double h_over_dx = 1.2;    ///< smoothing length over particle spacing
   bool asph = false;         ///< give the particles H
-  int per_element = 0;       ///< 1, or 2^dim (one per Gauss point); 0: 2^dim
+  int per_element = 0;       ///< 1, or 2^dim (one per sub-cell); 0: 2^dim
   double time = 0;           ///< the particles' birth time
 };
 

@@ -616,6 +616,8 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
   pair_terms<Smoothing, artificial_stress>(smoothing);
   const long n = long(p_.n_real);
   const auto& sig = sig_;
+  // the interface points' isotropic G (their h from the nodes' spacing) is not part of the field
+  [[maybe_unused]] const std::size_t iface_first = interface_begin();
   std::size_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (long i = 0; i < n; ++i) {
@@ -624,7 +626,9 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
     double drho = 0, de = 0, max_mu = 0;
     Vec<dim> dv = Vec<dim>::Zero();
     MatD<dim> L = MatD<dim>::Zero();
-    // ASPH, on the steps that smooth the G field: its Shepard average, sum_j V_j G_j W_ij / sum_j V_j W_ij
+    // ASPH, on the steps that smooth the G field: its Shepard average over the particles and
+    // their ghosts, sum_j V_j G_j W_ij / sum_j V_j W_ij (not over the interface points: the
+    // mesh nodes' isotropic G has the elements' spacing, not the particles')
     constexpr bool tensor = std::is_same_v<Smoothing, TensorSmoothing<dim>>;
     [[maybe_unused]] MatD<dim> g_sum = MatD<dim>::Zero();
     [[maybe_unused]] double w_sum = 0;
@@ -641,7 +645,7 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
       const int j = list[k];
       const Vec<dim>& gradW = t.grad;
       if constexpr (tensor)
-        if (smooth_due_) {
+        if (smooth_due_ && std::size_t(j) < iface_first) {
           g_sum += (vol_[j] * t.w) * G_[j];
           w_sum += vol_[j] * t.w;
         }

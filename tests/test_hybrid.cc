@@ -166,3 +166,46 @@ TEST(Hybrid, AnInvertedElementConvertsInsteadOfStoppingTheRun) {
   EXPECT_EQ(solid.n_alive(), 3u);
   EXPECT_EQ(particles.n_real(), 4u);
 }
+
+TEST(Hybrid, ParticlesBesideTheMeshKeepTheirOwnSmoothingTensor) {
+  // An 8 x 8 mesh at rest with its lower half converted into 4 ASPH particles per element: with
+  // no flow, H changes only by the G-field smoothing, and a uniform lattice's own field is
+  // uniform, so H must stay 1.2 x the particle spacing. The interface nodes are a lattice of twice
+  // that spacing: when their G entered the particles' averages, the particles' H beside the mesh
+  // grew towards the nodes' over the smoothings (by 45 % in these 200 steps).
+  fem::FemOptions keep;
+  keep.keep_failed = true;
+  fem::Solid<2> solid({iron()}, keep, {});
+  dealii::GridGenerator::subdivided_hyper_rectangle(solid.triangulation(), {8u, 8u},
+                                                    dealii::Point<2>(0, 0),
+                                                    dealii::Point<2>(4e-3, 4e-3));
+  solid.setup({{0, Eigen::Vector2d::Zero(), 0.0}});
+  sph::SphOptions so;
+  so.asph = true;
+  so.g_smoothing_interval = 2;
+  sph::ParticleSystem<2> particles({iron()}, so, {}, {});
+  coupling::HybridOptions opt;
+  opt.convert.asph = true;
+  coupling::Hybrid<2> hybrid(solid, particles, opt); // no criterion: nothing converts by itself
+  hybrid.initialise();
+  std::vector<std::size_t> lower;
+  for (std::size_t c = 0; c < solid.n_cells(); ++c)
+    if (solid.gauss_points(c)[0].x[1] < 2e-3) lower.push_back(c);
+  ASSERT_EQ(lower.size(), 32u);
+  hybrid.convert_elements(lower, 0.0, 0, "test");
+  ASSERT_EQ(particles.n_real(), 128u);
+  const double h0 = 1.2 * 0.25e-3;
+  double t = 0;
+  for (long step = 1; step <= 200; ++step) {
+    const double dt = hybrid.stable_time_step().dt;
+    t += dt;
+    hybrid.advance(dt, t, step);
+  }
+  double worst = 0;
+  for (std::size_t i = 0; i < particles.n_real(); ++i) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(particles.particles().H[i]);
+    for (int a = 0; a < 2; ++a) worst = std::max(worst, std::abs(es.eigenvalues()[a] / h0 - 1));
+  }
+  std::printf("largest change of an eigenvalue of H: %.2e\n", worst);
+  EXPECT_LT(worst, 1e-3);
+}
