@@ -255,6 +255,8 @@ void FemSimulation<dim>::run() {
     history_name = "history_restart_" + std::to_string(step) + ".csv";
     frame_prefix = "mesh_r" + std::to_string(step);
   }
+  // set up and checked: a fresh run's first write, so the directory is cleared of an earlier one
+  if (scene_.restart_file.empty()) io::clear_earlier_run(scene_.output_dir);
   io::write_parameters(scene_.output_dir, effective_prm_, step);
   initial_ = solid_->totals(); // conservation is measured from the start of this run
   frame();
@@ -273,9 +275,13 @@ void FemSimulation<dim>::run() {
     void hold() { keep_state(); }
     std::size_t count() const { return sim.solid_->n_cells(); }
     void stopped(const std::string& why) {
-      write_frame(); // the bad state, for inspection; the checkpoint of the last good one held
-      write_kept();
-      write_error(why);
+      try_to(write_frame); // the bad state, for inspection; the checkpoint of the last good one
+      try_to(write_kept);
+      try_to([&] { write_error(why); });
+    }
+    void output_failed(const std::string& why) {
+      try_to(write_checkpoint);
+      try_to([&] { write_error(why); });
     }
   } loop{*this, frame, checkpoint, [&] { held = state(); },
          [&] { io::write_fem_checkpoint<dim>(checkpoint_path, held); },

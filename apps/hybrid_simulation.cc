@@ -248,6 +248,8 @@ void HybridSimulation<dim>::run() {
     prefix = "particles_r" + std::to_string(step);
     mesh_prefix = "mesh_r" + std::to_string(step);
   }
+  // set up and checked: a fresh run's first write, so the directory is cleared of an earlier one
+  if (scene_.restart_file.empty()) io::clear_earlier_run(scene_.output_dir);
   io::write_parameters(scene_.output_dir, effective_prm_, step);
   io::FrameWriter writer(scene_.output_dir, base, prefix);
   initial_ = hybrid_->totals(); // conservation is measured from the start of this run
@@ -314,12 +316,19 @@ void HybridSimulation<dim>::run() {
     void checkpoint() const { write(state()); }
     void hold() { held = state(); }
     std::size_t count() const { return sim.particles_->n_real() + sim.solid_->n_alive(); }
-    void stopped(const std::string& why) {
-      frame(); // the bad state, for inspection; the checkpoint of the last good one held
-      write(held);
+    void summary(const std::string& why) {
       sim.fill_summary(step, t, wall(), pairs);
       sim.summary_.status = "error: " + why;
       io::write_summary(summary_path, sim.summary_);
+    }
+    void stopped(const std::string& why) {
+      try_to([&] { frame(); }); // the bad state, for inspection; the last good one's checkpoint
+      try_to([&] { write(held); });
+      try_to([&] { summary(why); });
+    }
+    void output_failed(const std::string& why) {
+      try_to([&] { checkpoint(); });
+      try_to([&] { summary(why); });
     }
   } model{*this,  t,           step,         pairs,       last_frame, logged, history,
           writer, summary_path, history_name, mesh_prefix, wall};

@@ -4,7 +4,9 @@
  *        [--threads N] [--quiet]`, `impact params`.
  *
  * Exit codes: 0 done, 2 bad input (scene file, parameter, command line), 3 the run went bad
- * (non-finite or non-physical state; its last frame and summary are written).
+ * (non-finite or non-physical state; its last frame and summary are written), 128 + the signal
+ * for a run stopped by SIGINT or SIGTERM (after the step it was in, with a frame, a checkpoint
+ * and the summary of that state; a second signal kills it at once).
  */
 #include "apps/simulation.h"
 #include "io/checkpoint.h"
@@ -12,8 +14,32 @@
 
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <iostream>
+
+#include <unistd.h>
+
+namespace {
+
+extern "C" void request_stop(int sig) {
+  app::stop_signal = sig;
+  static const char msg[] = "\nimpact: stopping after this step (a frame, a checkpoint, the "
+                            "summary); signal again to kill\n";
+  [[maybe_unused]] const auto n = write(STDERR_FILENO, msg, sizeof msg - 1);
+}
+
+/// SIGINT and SIGTERM stop the run cleanly once; the handler then gives way to the default.
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = request_stop;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
   CLI::App cli{"impact: SPH / FE solids under high-velocity impact"};
@@ -54,13 +80,14 @@ int main(int argc, char** argv) {
     scene.threads = threads;
     scene.quiet = quiet;
     scene.restart_file = restart;
+    install_stop_handlers();
     const auto summary = app::run_scene(scene, effective);
     if (summary.status != "completed")
       std::fprintf(stderr, "impact: %s: %s\n", scene_file.c_str(), summary.status.c_str());
     if (!quiet)
       std::fprintf(stderr, "impact: %s done in %.2f s, %ld steps; summary in %s/summary.json\n",
                    scene_file.c_str(), summary.wall_s, summary.steps, scene.output_dir.c_str());
-    return 0;
+    return app::stop_signal != 0 ? 128 + int(app::stop_signal) : 0;
   } catch (const io::ParameterError& e) {
     std::fprintf(stderr, "impact: error: %s\n", e.what());
     return 2;

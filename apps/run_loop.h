@@ -9,6 +9,7 @@
 #include "apps/simulation.h"
 #include "fem/solid.h"
 #include "io/checkpoint.h"
+#include "io/output.h"
 #include "io/progress.h"
 #include "io/summary.h"
 #include "problems/scene.h"
@@ -41,6 +42,20 @@ inline void fill_run(io::RunSummary& s, const problems::Scene& scene, int dim, l
     why << "stopped at Time/Maximum steps = " << scene.max_steps << ", t = " << t
         << " s of End time " << scene.end_time << " s";
     s.status = why.str();
+  } else if (t < scene.end_time * (1 - 1e-12) && stop_signal != 0) {
+    std::ostringstream why;
+    why << "interrupted by signal " << int(stop_signal) << " at step " << steps << ", t = " << t
+        << " s of End time " << scene.end_time << " s (--restart from its checkpoint.h5 continues)";
+    s.status = why.str();
+  }
+}
+
+/// Run `write` and swallow what it throws: the error path's writes after a write already failed.
+template <class F>
+void try_to(F&& write) {
+  try {
+    write();
+  } catch (const std::exception&) {
   }
 }
 
@@ -72,6 +87,8 @@ struct StepLimit {
  *   std::size_t count();                     particles or elements, for the progress line
  *   void stopped(const std::string& why);    the error path: a last frame of the bad state, the
  *                                            held checkpoint written, the summary
+ *   void output_failed(const std::string& why);  a file could not be written: the present state's
+ *                                            checkpoint and the summary, each if it can be
  * and sees t and step advance through the references it was given. The model holds the state at
  * the start and every `hold_interval` steps once a check has passed, so a run that stops leaves
  * a checkpoint of a good state at most that many steps back, from which a restart reproduces the
@@ -120,7 +137,7 @@ StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, lon
   try {
     model.hold(); // (the first state even if it fails its check: the input, reproduced)
     model.check();
-    while (t < scene.end_time * (1 - 1e-12) && step < scene.max_steps) {
+    while (t < scene.end_time * (1 - 1e-12) && step < scene.max_steps && stop_signal == 0) {
       limit = model.limit();
       if (dt_first == 0) { // the first step of this run (also after a restart)
         dt_first = limit.dt;
@@ -149,6 +166,14 @@ StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, lon
         model.checkpoint();
       progress.update(step, t, dt, where(limit), model.count());
     }
+  } catch (const io::OutputError& e) {
+    // a frame or checkpoint that could not be written (a full disk, a folder in a file's place):
+    // the state is good, so its checkpoint and the summary, as far as the disk lets them
+    progress.finish();
+    std::ostringstream msg;
+    msg << "step " << step << ", t = " << t << " s: " << e.what();
+    model.output_failed(msg.str());
+    throw RunError(msg.str());
   } catch (const std::runtime_error& e) {
     const bool state = dynamic_cast<const sph::StateError*>(&e) != nullptr ||
                        dynamic_cast<const fem::ElementError*>(&e) != nullptr;

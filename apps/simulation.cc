@@ -100,6 +100,8 @@ void Simulation<dim>::run() {
     step = c.step;
     history_name = "history_restart_" + std::to_string(step) + ".csv";
   }
+  // set up and checked: a fresh run's first write, so the directory is cleared of an earlier one
+  if (scene_.restart_file.empty()) io::clear_earlier_run(scene_.output_dir);
   io::write_parameters(scene_.output_dir, effective_prm_, step);
   // a restarted run writes its own series beside the first one
   io::FrameWriter writer(scene_.output_dir,
@@ -138,9 +140,13 @@ void Simulation<dim>::run() {
     void hold() { keep_state(); }
     std::size_t count() const { return sim.system_->n_real(); }
     void stopped(const std::string& why) {
-      write_frame(); // the bad state, for inspection; the checkpoint of the last good one held
-      write_kept();
-      write_error(why);
+      try_to(write_frame); // the bad state, for inspection; the checkpoint of the last good one
+      try_to(write_kept);
+      try_to([&] { write_error(why); });
+    }
+    void output_failed(const std::string& why) {
+      try_to(write_checkpoint);
+      try_to([&] { write_error(why); });
     }
   } loop{*this, pairs, frame, checkpoint, [&] { held = state(); },
          [&] { io::write_checkpoint<dim>(checkpoint_path, held); },

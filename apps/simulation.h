@@ -9,11 +9,17 @@
 #include "problems/scene.h"
 #include "sph/particle_system.h"
 
+#include <csignal>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
 namespace app {
+
+/// Set (to the signal's number) by the executable's SIGINT / SIGTERM handler: the run stops after
+/// the step it is in and writes a frame, a checkpoint and the summary of that state, from which a
+/// restart continues it.
+inline volatile std::sig_atomic_t stop_signal = 0;
 
 /// A run that stopped on a bad state; its last frame and summary are written. Exit code 3.
 class RunError : public std::runtime_error {

@@ -6,6 +6,9 @@
 
 #include "sph/kernel.h"
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -24,15 +27,28 @@ double Hybrid<dim>::node_h(std::size_t k) const {
 }
 
 template <int dim>
-void Hybrid<dim>::select_nodes() {
+void Hybrid<dim>::select_nodes(const sph::Particles<dim>* born) {
   const auto& m = solid_.nodal_masses();
   const auto& x = solid_.positions();
-  const auto& px = particles_.particles().x;
   const std::size_t n = particles_.n_real();
-  double h_node = 0;
+  // the particles, and those about to be added
+  std::vector<sph::Vec<dim>> px(particles_.particles().x.begin(),
+                                particles_.particles().x.begin() + long(n));
+  double h_node = 0, h_born = 0;
+  if (born)
+    for (std::size_t i = 0; i < born->size(); ++i) {
+      px.push_back(born->x[i]);
+      double h = born->h[i];
+      if (!born->H.empty()) {
+        Eigen::SelfAdjointEigenSolver<sph::MatD<dim>> es(born->H[i], Eigen::EigenvaluesOnly);
+        h = es.eigenvalues().maxCoeff();
+      }
+      h_born = std::max(h_born, h);
+    }
   for (std::size_t k = 0; k < solid_.n_nodes(); ++k)
     if (m[k] > 0) h_node = std::max(h_node, node_h(k));
-  support_sel_ = std::max(particles_.largest_support(), sph::CubicSpline<dim>::support * h_node);
+  support_sel_ = std::max({particles_.largest_support(), sph::CubicSpline<dim>::support * h_node,
+                           sph::CubicSpline<dim>::support * h_born});
   margin_ = 0.5 * support_sel_;
   const double cell = support_sel_ + margin_;
   // the particles in cells of that size; a node is near if a particle is in its 3^dim cells
@@ -43,7 +59,7 @@ void Hybrid<dim>::select_nodes() {
     return k;
   };
   std::unordered_map<long long, std::vector<int>> grid;
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < px.size(); ++i)
     grid[key(px[i], {0, 0, 0})].push_back(int(i));
   near_nodes_.clear();
   for (std::size_t k = 0; k < solid_.n_nodes(); ++k) {
@@ -64,6 +80,7 @@ void Hybrid<dim>::select_nodes() {
     if (near) near_nodes_.push_back(int(k));
   }
   node_x_sel_ = x;
+  // (with particles born, the count differs after they are added: chosen again at the next step)
   particle_x_sel_.assign(px.begin(), px.begin() + long(n));
 }
 
@@ -288,6 +305,8 @@ void Hybrid<dim>::convert_now(const std::vector<std::size_t>& cells,
     update_interface(0.0);
     particles_.refresh_rates();
   } else {
+    // the nodes near the new particles too, before add_particles evaluates the rates with them
+    select_nodes(&born);
     update_interface(0.0);
     particles_.add_particles(born);
   }

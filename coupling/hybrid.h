@@ -119,9 +119,10 @@ class Hybrid {
   /// The nodes near particles as interface points, at velocity v + dt_predict a (the predicted
   /// end-of-step velocity inside a step; 0 between steps).
   void update_interface(double dt_predict);
-  /// Choose the live nodes that can come within a kernel support of a particle before the next
-  /// choice: those within the largest support (of particles and nodes) plus a margin of half that.
-  void select_nodes();
+  /// Choose the live nodes that can come within a kernel support of a particle (or of a particle
+  /// in `born`, about to be added) before the next choice: those within the largest support (of
+  /// particles and nodes) plus a margin of half that.
+  void select_nodes(const sph::Particles<dim>* born = nullptr);
   /// True while no node outside the choice can have closed the margin: the largest displacement
   /// of a node plus that of a particle plus the growth of the largest support (the nodes' as of
   /// the last evaluation) stays below it.

@@ -89,7 +89,7 @@ class Writer {
                H5Dclose);
     if (!set.valid() || (!v.empty() && H5Dwrite(set, native<typename L::Scalar>(), H5S_ALL, H5S_ALL,
                                                 H5P_DEFAULT, v.data()) < 0))
-      throw CheckpointError("cannot write dataset " + name);
+      throw OutputError("cannot write dataset " + name);
   }
 
   void attribute(const std::string& name, const std::string& value) {
@@ -195,9 +195,9 @@ template <int dim, class Body>
 void write_file(const std::string& path, const char* format, const Header& h, Body&& body) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const std::string tmp = path + ".tmp";
-  {
+  try {
     Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    if (!file.valid()) throw CheckpointError("cannot create " + tmp);
+    if (!file.valid()) throw OutputError("cannot create " + tmp);
     Writer w(file);
     w.attribute("format", std::string(format));
     w.attribute("scene", h.scene);
@@ -206,7 +206,11 @@ void write_file(const std::string& path, const char* format, const Header& h, Bo
     w.attribute("time_s", h.time);
     w.attribute("step", h.step);
     body(w);
-    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw CheckpointError("cannot flush " + tmp);
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw OutputError("cannot flush " + tmp);
+  } catch (const OutputError&) { // (the file closed): no half-written .tmp left behind
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw;
   }
   commit_file(tmp, path);
 }

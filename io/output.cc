@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -40,7 +41,7 @@ void write_atomically(const std::string& path, const std::string& content) {
     if (!out) {
       std::error_code ignored;
       fs::remove(tmp, ignored);
-      throw std::runtime_error("cannot write " + tmp);
+      throw OutputError("cannot write " + tmp);
     }
   }
   commit_file(tmp, path);
@@ -52,7 +53,7 @@ void commit_file(const std::string& tmp, const std::string& path) {
   if (ec) {
     std::error_code ignored;
     fs::remove(tmp, ignored);
-    throw std::runtime_error("cannot write " + path + " (" + ec.message() + ")");
+    throw OutputError("cannot write " + path + " (" + ec.message() + ")");
   }
 }
 
@@ -62,6 +63,31 @@ void make_run_directory(const std::string& dir) {
   if (ec)
     throw std::runtime_error("run directory " + dir + " (--output or Output/Directory): " +
                              ec.message());
+}
+
+std::size_t clear_earlier_run(const std::string& dir) {
+  std::error_code ec;
+  // the names a run writes (a restart's carry _restart_<step> or _r<step>), and their .tmp files
+  static const std::regex top(
+      R"((summary\.json|checkpoint\.h5|conversions\.csv|history(_restart_\d+)?\.csv|)"
+      R"(parameters(_restart_\d+)?\.prm|[\w.-]+\.pvd)(\.tmp)?)");
+  static const std::regex frames(R"((particles|mesh)(_r\d+)?_\d+\.(vtp|vtu)(\.tmp)?)");
+  std::size_t removed = 0;
+  auto sweep = [&](const fs::path& folder, const std::regex& names) {
+    std::vector<fs::path> old; // (listed first: not removed while the listing runs)
+    for (const auto& entry : fs::directory_iterator(folder, ec))
+      if (entry.is_regular_file(ec) && std::regex_match(entry.path().filename().string(), names))
+        old.push_back(entry.path());
+    for (const auto& path : old) {
+      if (!fs::remove(path, ec) || ec)
+        throw std::runtime_error("run directory " + dir + ": cannot remove " + path.string() +
+                                 " of an earlier run: " + ec.message());
+      ++removed;
+    }
+  };
+  sweep(fs::path(dir), top);
+  sweep(fs::path(dir) / "frames", frames);
+  return removed;
 }
 
 void write_parameters(const std::string& dir, const std::string& prm, long step) {
@@ -196,7 +222,11 @@ void FrameWriter::write(const sph::ParticleSystem<dim>& system, double time, lon
   writer->SetInputData(poly);
   writer->SetDataModeToBinary();
   writer->SetCompressorTypeToZLib();
-  if (writer->Write() != 1) throw std::runtime_error("VTK could not write " + tmp);
+  if (writer->Write() != 1) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw OutputError("VTK could not write " + tmp);
+  }
   commit_file(tmp, final_path.string());
   (void)step;
 

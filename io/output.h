@@ -8,23 +8,39 @@
 
 #include "sph/particle_system.h"
 
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace io {
 
+/// A file of the run that could not be written (the message names it and why). Mid-run, the run
+/// stops on it as on a bad state (exit 3), after trying to write its checkpoint and summary.
+class OutputError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Rename the finished temporary file `tmp` to `path`; if that fails, remove `tmp` and throw
-/// std::runtime_error naming `path` and why.
+/// OutputError naming `path` and why.
 void commit_file(const std::string& tmp, const std::string& path);
 
 /// Write `content` to `path` through a temporary file and a rename, so no reader sees half a file.
-/// Throws std::runtime_error naming `path` if it cannot (the temporary file removed).
+/// Throws OutputError naming `path` if it cannot (the temporary file removed).
 void write_atomically(const std::string& path, const std::string& content);
 
 /// Create the run directory `dir` and its frames/ folder, or throw naming it (--output,
 /// Output/Directory).
 void make_run_directory(const std::string& dir);
+
+/// Before a fresh run (not a restart) writes its first file into `dir`: remove what an earlier
+/// run left there under the names a run writes (summary.json, checkpoint.h5, history*.csv,
+/// parameters*.prm, conversions.csv, *.pvd, frames/particles*.vtp and mesh*.vtu, and their .tmp
+/// files), so that the directory holds one run; any other file is left alone. Called once the
+/// scene has been set up and its initial state checked, so that a run refused as bad input
+/// leaves the earlier run's files as they were. Returns how many files it removed.
+std::size_t clear_earlier_run(const std::string& dir);
 
 /// The effective parameters into `dir`: parameters.prm, or after a restart at step `step`
 /// parameters_restart_<step>.prm (beside the first run's). Nothing if `prm` is empty.

@@ -127,5 +127,67 @@ if cmp -s "$work/short/parameters.prm" "$work/short_parameters.prm"; then
 else
   echo "FAIL refused_restart_keeps_parameters"; fail=1
 fi
+# a frame that cannot be written mid-run stops the run (exit 3) with its checkpoint and summary
+mkdir -p "$work/frame_fails/frames/particles_000002.vtp"
+check frame_fails 3 "step 2, t = .* s: cannot write .*particles_000002.vtp (Is a directory)" \
+  "$impact" run "$scene" -q --set "Body 1/Particles=6, 20" --set "Time/End time=2e-6" \
+  --set "Output/Frame interval=1" --output "$work/frame_fails"
+if grep -q '"status": "error: step 2' "$work/frame_fails/summary.json" \
+   && [ -s "$work/frame_fails/checkpoint.h5" ] && ! ls "$work/frame_fails/frames" | grep -q tmp; then
+  echo "ok   frame_fails_leaves_checkpoint_and_summary"; passed=$((passed + 1))
+else
+  echo "FAIL frame_fails_leaves_checkpoint_and_summary"; ls -R "$work/frame_fails"; fail=1
+fi
+# a fresh run into a used directory leaves one run there: the earlier run's files (a restart's,
+# frames past the new run's last, a killed write's .tmp) go, other files stay; a fresh run refused
+# as bad input (its initial state) touches nothing
+mkdir -p "$work/reuse/frames"
+touch "$work/reuse/frames/particles_000999.vtp" "$work/reuse/frames/mesh_r50_000001.vtu" \
+  "$work/reuse/history_restart_50.csv" "$work/reuse/checkpoint.h5.tmp" "$work/reuse/notes.txt"
+check reuse_dir 0 "Maximum steps = 2" "$impact" run "$scene" "${small[@]}" --output "$work/reuse" \
+  --set "Time/Maximum steps=2"
+if [ ! -e "$work/reuse/frames/particles_000999.vtp" ] && [ ! -e "$work/reuse/frames/mesh_r50_000001.vtu" ] \
+   && [ ! -e "$work/reuse/history_restart_50.csv" ] && [ ! -e "$work/reuse/checkpoint.h5.tmp" ] \
+   && [ -e "$work/reuse/notes.txt" ] && [ -s "$work/reuse/summary.json" ]; then
+  echo "ok   reuse_dir_holds_one_run"; passed=$((passed + 1))
+else
+  echo "FAIL reuse_dir_holds_one_run"; ls -R "$work/reuse"; fail=1
+fi
+cp "$work/reuse/summary.json" "$work/reuse_summary.json"
+check reuse_refused 2 "the initial state" "$impact" run "$scene" "${small[@]}" --output "$work/reuse" \
+  --set "Material 1/Mie-Gruneisen/Reference density=1000"
+if cmp -s "$work/reuse/summary.json" "$work/reuse_summary.json"; then
+  echo "ok   refused_fresh_run_keeps_the_earlier_one"; passed=$((passed + 1))
+else
+  echo "FAIL refused_fresh_run_keeps_the_earlier_one"; fail=1
+fi
+# SIGINT stops a run after its step with a frame, a checkpoint and the summary (exit 130), and a
+# restart from that checkpoint runs to the end
+"$impact" run "$scene" -q --output "$work/interrupted" --set "Output/Write frames=false" \
+  --set "Time/End time=1" > "$work/interrupted.out" 2> "$work/interrupted.err" &
+pid=$!
+for _ in $(seq 1 200); do [ -s "$work/interrupted/parameters.prm" ] && break; sleep 0.05; done
+sleep 0.3
+kill -INT $pid
+wait $pid
+code=$?
+if [ "$code" -eq 130 ] && grep -q '"status": "interrupted by signal 2 at step' "$work/interrupted/summary.json" \
+   && grep -q "stopping after this step" "$work/interrupted.err" && [ -s "$work/interrupted/checkpoint.h5" ]; then
+  echo "ok   sigint_stops_with_checkpoint_and_summary"; passed=$((passed + 1))
+else
+  echo "FAIL sigint_stops_with_checkpoint_and_summary: exit $code"; cat "$work/interrupted.err"
+  cat "$work/interrupted/summary.json"; fail=1
+fi
+# (on to 1 us past where it stopped)
+t_stop=$(sed -n 's/.*"end_time_s": *\([-+.0-9eE]*\).*/\1/p' "$work/interrupted/summary.json")
+t_end=$(awk -v t="$t_stop" 'BEGIN { printf "%.9e", t + 1e-6 }')
+check sigint_restart 0 "summary in" "$impact" run "$scene" --output "$work/interrupted" \
+  --set "Output/Write frames=false" --set "Time/End time=$t_end" \
+  --restart "$work/interrupted/checkpoint.h5"
+if grep -q '"status": "completed"' "$work/interrupted/summary.json"; then
+  echo "ok   sigint_restart_completes"; passed=$((passed + 1))
+else
+  echo "FAIL sigint_restart_completes"; fail=1
+fi
 echo "$passed passed, $fail failed"
 exit $fail

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace {
@@ -208,4 +209,39 @@ TEST(Hybrid, ParticlesBesideTheMeshKeepTheirOwnSmoothingTensor) {
   }
   std::printf("largest change of an eigenvalue of H: %.2e\n", worst);
   EXPECT_LT(worst, 1e-3);
+}
+
+TEST(Hybrid, ParticlesBornFarFromTheOthersFindTheirInterfaceNodesAtOnce) {
+  // A 16 x 4 mesh at rest; one element at the left end converts, then one at the right end,
+  // 7 mm (over 10 supports) from the first's particles. The right one's particles must meet the
+  // nodes around them as interface points from their first evaluation: before, the nodes were
+  // chosen near the particles that existed, and these were left out until the next step.
+  fem::FemOptions keep;
+  keep.keep_failed = true;
+  fem::Solid<2> solid({iron()}, keep, {});
+  dealii::GridGenerator::subdivided_hyper_rectangle(solid.triangulation(), {16u, 4u},
+                                                    dealii::Point<2>(0, 0),
+                                                    dealii::Point<2>(8e-3, 2e-3));
+  solid.setup({{0, Eigen::Vector2d::Zero(), 0.0}});
+  sph::ParticleSystem<2> particles({iron()}, {}, {}, {});
+  coupling::Hybrid<2> hybrid(solid, particles, {});
+  hybrid.initialise();
+  auto cell_at = [&](double x, double y) {
+    for (std::size_t c = 0; c < solid.n_cells(); ++c) {
+      Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+      for (const auto& g : solid.gauss_points(c)) centre += 0.25 * g.x;
+      if ((centre - Eigen::Vector2d(x, y)).norm() < 1e-4) return c;
+    }
+    return std::size_t(-1);
+  };
+  const std::size_t left = cell_at(0.25e-3, 0.75e-3), right = cell_at(7.75e-3, 0.75e-3);
+  ASSERT_NE(left, std::size_t(-1));
+  ASSERT_NE(right, std::size_t(-1));
+  hybrid.convert_elements({left}, 0.0, 0, "test");
+  hybrid.convert_elements({right}, 0.0, 0, "test");
+  ASSERT_EQ(particles.n_real(), 8u);
+  const auto iface = hybrid.snapshot().iface_nodes;
+  for (const int k : solid.cell_nodes(right))
+    EXPECT_NE(std::find(iface.begin(), iface.end(), k), iface.end())
+        << "node " << k << " of the converted element " << right << " is not an interface point";
 }
