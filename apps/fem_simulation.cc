@@ -260,36 +260,23 @@ void FemSimulation<dim>::run() {
   io::write_parameters(scene_.output_dir, effective_prm_, step);
   initial_ = solid_->totals(); // conservation is measured from the start of this run
   frame();
-  struct Loop {
+  struct Loop : Writers {
     FemSimulation& sim;
-    std::function<void()> write_frame, write_checkpoint, keep_state, write_kept;
-    std::function<void(const std::string&)> write_error;
     StepLimit limit() const {
       const auto v = sim.solid_->stable_time_step();
       return {v.dt, v.reason, "element " + std::to_string(v.index)};
     }
     void advance(double dt, double, long) { sim.solid_->advance(dt); }
     void check() const { sim.solid_->check_finite(); }
-    void frame() { write_frame(); }
-    void checkpoint() { write_checkpoint(); }
-    void hold() { keep_state(); }
     std::size_t count() const { return sim.solid_->n_cells(); }
-    void stopped(const std::string& why) {
-      try_to(write_frame); // the bad state, for inspection; the checkpoint of the last good one
-      try_to(write_kept);
-      try_to([&] { write_error(why); });
-    }
-    void output_failed(const std::string& why) {
-      try_to(write_checkpoint);
-      try_to([&] { write_error(why); });
-    }
-  } loop{*this, frame, checkpoint, [&] { held = state(); },
-         [&] { io::write_fem_checkpoint<dim>(checkpoint_path, held); },
-         [&](const std::string& why) {
-           fill_summary(step, t, wall());
-           summary_.status = "error: " + why;
-           io::write_summary(summary_path, summary_);
-         }};
+  } loop{{frame, checkpoint, [&] { held = state(); },
+          [&] { io::write_fem_checkpoint<dim>(checkpoint_path, held); },
+          [&](const std::string& why) {
+            fill_summary(step, t, wall());
+            summary_.status = "error: " + why;
+            io::write_summary(summary_path, summary_);
+          }},
+         *this};
   step_to_end(scene_, loop, t, step, progress);
   frame();
   checkpoint();

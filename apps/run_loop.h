@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -58,6 +59,26 @@ void try_to(F&& write) {
   } catch (const std::exception&) {
   }
 }
+
+/// A model's output side as callables, for a model whose writers live in the run's scope: the
+/// frame, the checkpoint of the present state, holding one in memory and writing the held one,
+/// and the summary of a run that stopped; with the two error paths of step_to_end on them.
+struct Writers {
+  std::function<void()> write_frame, write_checkpoint, keep_state, write_kept;
+  std::function<void(const std::string&)> write_error;
+  void frame() { write_frame(); }
+  void checkpoint() { write_checkpoint(); }
+  void hold() { keep_state(); }
+  void stopped(const std::string& why) {
+    try_to(write_frame); // the bad state, for inspection; the checkpoint of the last good one
+    try_to(write_kept);
+    try_to([&] { write_error(why); });
+  }
+  void output_failed(const std::string& why) {
+    try_to(write_checkpoint);
+    try_to([&] { write_error(why); });
+  }
+};
 
 /// The relative conservation errors of a run into its summary: mass, momentum against the start's
 /// sum of m |v| (absolute if that is 0), total energy against the start's.

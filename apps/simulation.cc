@@ -121,11 +121,9 @@ void Simulation<dim>::run() {
     last_frame = step;
   };
   frame();
-  struct Loop {
+  struct Loop : Writers {
     Simulation& sim;
     double& pairs;
-    std::function<void()> write_frame, write_checkpoint, keep_state, write_kept;
-    std::function<void(const std::string&)> write_error;
     StepLimit limit() const {
       const auto v = sim.system_->stable_time_step();
       return {v.dt, v.reason, "particle " + std::to_string(v.index)};
@@ -135,26 +133,16 @@ void Simulation<dim>::run() {
       pairs += double(sim.system_->pair_interactions());
     }
     void check() const { sim.system_->check_finite(); }
-    void frame() { write_frame(); }
-    void checkpoint() { write_checkpoint(); }
-    void hold() { keep_state(); }
     std::size_t count() const { return sim.system_->n_real(); }
-    void stopped(const std::string& why) {
-      try_to(write_frame); // the bad state, for inspection; the checkpoint of the last good one
-      try_to(write_kept);
-      try_to([&] { write_error(why); });
-    }
-    void output_failed(const std::string& why) {
-      try_to(write_checkpoint);
-      try_to([&] { write_error(why); });
-    }
-  } loop{*this, pairs, frame, checkpoint, [&] { held = state(); },
-         [&] { io::write_checkpoint<dim>(checkpoint_path, held); },
-         [&](const std::string& why) {
-           fill_summary(step, t, wall(), pairs);
-           summary_.status = "error: " + why;
-           io::write_summary(summary_path, summary_);
-         }};
+  } loop{{frame, checkpoint, [&] { held = state(); },
+          [&] { io::write_checkpoint<dim>(checkpoint_path, held); },
+          [&](const std::string& why) {
+            fill_summary(step, t, wall(), pairs);
+            summary_.status = "error: " + why;
+            io::write_summary(summary_path, summary_);
+          }},
+         *this,
+         pairs};
   step_to_end(scene_, loop, t, step, progress);
   frame();
   checkpoint();
