@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace {
 
@@ -43,6 +44,20 @@ sph::Particles<2> lattice(double x0, double y0, double lx, double ly, int nx, in
     }
   p.n_real = p.size();
   return p;
+}
+
+/// A solid that keeps its inverted elements (for the coupling to convert), meshed as nx x ny
+/// elements over [0, lx] x [0, ly] of iron at rest.
+std::unique_ptr<fem::Solid<2>> block_at_rest(unsigned nx, unsigned ny, double lx, double ly) {
+  fem::FemOptions keep;
+  keep.keep_failed = true;
+  auto solid = std::make_unique<fem::Solid<2>>(std::vector<materials::Material>{iron()}, keep,
+                                               std::vector<fem::Wall<2>>{});
+  dealii::GridGenerator::subdivided_hyper_rectangle(solid->triangulation(), {nx, ny},
+                                                    dealii::Point<2>(0, 0),
+                                                    dealii::Point<2>(lx, ly));
+  solid->setup({{0, Eigen::Vector2d::Zero(), 0.0}});
+  return solid;
 }
 
 } // namespace
@@ -143,13 +158,8 @@ TEST(Hybrid, ElementsPastTheirLimitConvertAndAreLogged) {
 
 TEST(Hybrid, AnInvertedElementConvertsInsteadOfStoppingTheRun) {
   // one node of a 2 x 2 mesh driven through the opposite side of its element in one step
-  fem::FemOptions keep;
-  keep.keep_failed = true;
-  fem::Solid<2> solid({iron()}, keep, {});
-  dealii::GridGenerator::subdivided_hyper_rectangle(solid.triangulation(), {2u, 2u},
-                                                    dealii::Point<2>(0, 0),
-                                                    dealii::Point<2>(2e-3, 2e-3));
-  solid.setup({{0, Eigen::Vector2d::Zero(), 0.0}});
+  const auto mesh = block_at_rest(2, 2, 2e-3, 2e-3);
+  fem::Solid<2>& solid = *mesh;
   sph::ParticleSystem<2> particles({iron()}, {}, {}, {});
   coupling::Hybrid<2> hybrid(solid, particles, {}); // no criterion: only inversion converts
   hybrid.initialise();
@@ -174,13 +184,8 @@ TEST(Hybrid, ParticlesBesideTheMeshKeepTheirOwnSmoothingTensor) {
   // uniform, so H must stay 1.2 x the particle spacing. The interface nodes are a lattice of twice
   // that spacing: when their G entered the particles' averages, the particles' H beside the mesh
   // grew towards the nodes' over the smoothings (by 45 % in these 200 steps).
-  fem::FemOptions keep;
-  keep.keep_failed = true;
-  fem::Solid<2> solid({iron()}, keep, {});
-  dealii::GridGenerator::subdivided_hyper_rectangle(solid.triangulation(), {8u, 8u},
-                                                    dealii::Point<2>(0, 0),
-                                                    dealii::Point<2>(4e-3, 4e-3));
-  solid.setup({{0, Eigen::Vector2d::Zero(), 0.0}});
+  const auto mesh = block_at_rest(8, 8, 4e-3, 4e-3);
+  fem::Solid<2>& solid = *mesh;
   sph::SphOptions so;
   so.asph = true;
   so.g_smoothing_interval = 2;
@@ -216,13 +221,8 @@ TEST(Hybrid, ParticlesBornFarFromTheOthersFindTheirInterfaceNodesAtOnce) {
   // 7 mm (over 10 supports) from the first's particles. The right one's particles must meet the
   // nodes around them as interface points from their first evaluation: before, the nodes were
   // chosen near the particles that existed, and these were left out until the next step.
-  fem::FemOptions keep;
-  keep.keep_failed = true;
-  fem::Solid<2> solid({iron()}, keep, {});
-  dealii::GridGenerator::subdivided_hyper_rectangle(solid.triangulation(), {16u, 4u},
-                                                    dealii::Point<2>(0, 0),
-                                                    dealii::Point<2>(8e-3, 2e-3));
-  solid.setup({{0, Eigen::Vector2d::Zero(), 0.0}});
+  const auto mesh = block_at_rest(16, 4, 8e-3, 2e-3);
+  fem::Solid<2>& solid = *mesh;
   sph::ParticleSystem<2> particles({iron()}, {}, {}, {});
   coupling::Hybrid<2> hybrid(solid, particles, {});
   hybrid.initialise();
