@@ -278,8 +278,6 @@ void FemSimulation<dim>::run() {
           }},
          *this};
   step_to_end(scene_, loop, t, step, progress);
-  frame();
-  checkpoint();
   fill_summary(step, t, wall());
   io::write_summary(summary_path, summary_);
 }

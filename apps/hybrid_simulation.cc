@@ -335,8 +335,6 @@ void HybridSimulation<dim>::run() {
 
   model.frame();
   step_to_end(scene_, model, t, step, progress);
-  model.frame();
-  model.checkpoint();
   io::write_atomically((dir / "conversions.csv").string(), conversion_table(hybrid_->log()));
   fill_summary(step, t, wall(), pairs);
   io::write_summary(summary_path, summary_);

@@ -99,7 +99,8 @@ struct StepLimit {
 };
 
 /**
- * Step `model` from (t, step) to the scene's end time. The model provides
+ * Step `model` from (t, step) to the scene's end time, then write its frame and checkpoint. The
+ * model provides
  *   StepLimit limit();                       the stable step of the present state
  *   void advance(double dt, double t, long step);  one step, ending at time t as step `step`
  *   void check();                            throws sph::StateError / fem::ElementError on a bad state
@@ -187,6 +188,8 @@ StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, lon
         model.checkpoint();
       progress.update(step, t, dt, where(limit), model.count());
     }
+    model.frame(); // the end state's (or the interrupted run's) frame and checkpoint
+    model.checkpoint();
   } catch (const io::OutputError& e) {
     // a frame or checkpoint that could not be written (a full disk, a folder in a file's place):
     // the state is good, so its checkpoint and the summary, as far as the disk lets them

@@ -144,8 +144,6 @@ void Simulation<dim>::run() {
          *this,
          pairs};
   step_to_end(scene_, loop, t, step, progress);
-  frame();
-  checkpoint();
   fill_summary(step, t, wall(), pairs);
   io::write_summary(summary_path, summary_);
 }

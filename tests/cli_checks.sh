@@ -138,6 +138,17 @@ if grep -q '"status": "error: step 2' "$work/frame_fails/summary.json" \
 else
   echo "FAIL frame_fails_leaves_checkpoint_and_summary"; ls -R "$work/frame_fails"; fail=1
 fi
+# and so does the end state's frame
+mkdir -p "$work/last_frame_fails/frames/particles_000001.vtp"
+check last_frame_fails 3 "step 3, t = .* s: cannot write .*particles_000001.vtp" \
+  "$impact" run "$scene" -q --set "Body 1/Particles=6, 20" --set "Time/Maximum steps=3" \
+  --output "$work/last_frame_fails"
+if grep -q '"status": "error: step 3' "$work/last_frame_fails/summary.json" \
+   && [ -s "$work/last_frame_fails/checkpoint.h5" ]; then
+  echo "ok   last_frame_fails_leaves_checkpoint_and_summary"; passed=$((passed + 1))
+else
+  echo "FAIL last_frame_fails_leaves_checkpoint_and_summary"; fail=1
+fi
 # a fresh run into a used directory leaves one run there: the earlier run's files (a restart's,
 # frames past the new run's last, a killed write's .tmp) go, other files stay; a fresh run refused
 # as bad input (its initial state) touches nothing
