@@ -87,7 +87,8 @@ int main(int argc, char** argv) {
     if (!quiet)
       std::fprintf(stderr, "impact: %s done in %.2f s, %ld steps; summary in %s/summary.json\n",
                    scene_file.c_str(), summary.wall_s, summary.steps, scene.output_dir.c_str());
-    return app::stop_signal != 0 ? 128 + int(app::stop_signal) : 0;
+    // (a signal during the last step leaves a completed run)
+    return app::stop_signal != 0 && summary.status != "completed" ? 128 + int(app::stop_signal) : 0;
   } catch (const io::ParameterError& e) {
     std::fprintf(stderr, "impact: error: %s\n", e.what());
     return 2;
