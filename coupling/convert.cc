@@ -11,11 +11,53 @@
 
 namespace coupling {
 
+namespace {
+
+/// s sqrt(J J^T): the lengths J's columns span, along their principal axes.
+template <int dim>
+Eigen::Matrix<double, dim, dim> spanned(const Eigen::Matrix<double, dim, dim>& J, double s) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, dim, dim>> es;
+  // (the closed form loses digits in 3D where two eigenvalues meet: 3e-9 of a uniform stress
+  // left unbalanced in the anisotropic interface test, against 2e-14 iterated)
+  if constexpr (dim == 2)
+    es.computeDirect(J * J.transpose());
+  else
+    es.compute(J * J.transpose());
+  return s * es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
+         es.eigenvectors().transpose();
+}
+
+/// The Gauss points' mass-weighted mean Jacobian.
+template <int dim>
+Eigen::Matrix<double, dim, dim> mean_jacobian(const fem::Solid<dim>& solid, std::size_t c) {
+  const auto points = solid.gauss_points(c);
+  double mass = 0;
+  for (const auto& g : points)
+    mass += g.mass;
+  Eigen::Matrix<double, dim, dim> J = Eigen::Matrix<double, dim, dim>::Zero();
+  for (const auto& g : points)
+    J += (g.mass / mass) * g.J;
+  return J;
+}
+
+} // namespace
+
+template <int dim>
+Eigen::Matrix<double, dim, dim>
+sub_cell_smoothing_tensor(const typename fem::Solid<dim>::SubCell& cell, double h_over_dx) {
+  return spanned<dim>(cell.J, 0.5 * h_over_dx);
+}
+
+template <int dim>
+Eigen::Matrix<double, dim, dim> element_smoothing_tensor(const fem::Solid<dim>& solid,
+                                                         std::size_t c, double h_over_dx) {
+  return spanned<dim>(mean_jacobian(solid, c), h_over_dx);
+}
+
 template <int dim>
 sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,
                                     const ConvertOptions& options, Transfer<dim>* transfer) {
   using Solid = fem::Solid<dim>;
-  using MatD = Eigen::Matrix<double, dim, dim>;
   constexpr int nq = Solid::qpoints_per_cell;
   if (!solid.alive(c))
     throw std::invalid_argument("element " + std::to_string(c) + " was converted already");
@@ -37,10 +79,6 @@ sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,
   sph::Particles<dim> p;
   p.resize(std::size_t(n_out));
   if (options.asph) p.H.resize(std::size_t(n_out));
-  auto root = [](const MatD& J) { // sqrt(J J^T)
-    Eigen::SelfAdjointEigenSolver<MatD> es(J * J.transpose());
-    return MatD(es.operatorSqrt());
-  };
   if (n_out == nq) {
     // one particle at the centre of each sub-cell, with its share of the element's mass by volume
     // (the density is the element's), its Gauss point's stress and history, and the velocity
@@ -59,7 +97,7 @@ sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,
       p.s[q] = h.s;
       p.eps_p[q] = h.eps_p;
       p.T[q] = h.T;
-      if (options.asph) p.H[q] = (0.5 * options.h_over_dx) * root(sc.J);
+      if (options.asph) p.H[q] = sub_cell_smoothing_tensor<dim>(sc, options.h_over_dx);
     }
     const Eigen::Matrix<double, dim, 1> shift = (momentum - carried) / mass;
     for (int q = 0; q < nq; ++q) p.v[q] += shift;
@@ -68,7 +106,6 @@ sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,
     p.x[0].setZero();
     p.s[0].setZero();
     p.eps_p[0] = p.T[0] = 0;
-    MatD J = MatD::Zero();
     for (int q = 0; q < nq; ++q) {
       const auto& g = points[q];
       const auto& h = solid.qp_history(c, q);
@@ -77,11 +114,10 @@ sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,
       p.s[0] += w * h.s;
       p.eps_p[0] += w * h.eps_p;
       p.T[0] += w * h.T;
-      J += w * g.J;
     }
     p.v[0] = momentum / mass;
     p.m[0] = mass;
-    if (options.asph) p.H[0] = options.h_over_dx * root(J);
+    if (options.asph) p.H[0] = element_smoothing_tensor(solid, c, options.h_over_dx);
   }
   double kinetic = 0;
   for (int q = 0; q < n_out; ++q)
@@ -118,6 +154,10 @@ sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,
   return p;
 }
 
+template Eigen::Matrix2d sub_cell_smoothing_tensor<2>(const fem::Solid<2>::SubCell&, double);
+template Eigen::Matrix3d sub_cell_smoothing_tensor<3>(const fem::Solid<3>::SubCell&, double);
+template Eigen::Matrix2d element_smoothing_tensor<2>(const fem::Solid<2>&, std::size_t, double);
+template Eigen::Matrix3d element_smoothing_tensor<3>(const fem::Solid<3>&, std::size_t, double);
 template sph::Particles<2> convert_element<2>(fem::Solid<2>&, std::size_t, const ConvertOptions&,
                                               Transfer<2>*);
 template sph::Particles<3> convert_element<3>(fem::Solid<3>&, std::size_t, const ConvertOptions&,

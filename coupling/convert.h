@@ -46,6 +46,17 @@ struct ConvertOptions {
   double time = 0;           ///< the particles' birth time
 };
 
+/// The ASPH smoothing tensors convert_element gives: a sub-cell's particle, (h/dx) / 2 sqrt(J J^T)
+/// of the sub-cell's J, and an element's one particle, (h/dx) sqrt(J J^T) of its Gauss points'
+/// mass-weighted mean J. The sub-cell interface points carry them too, so that particles beside
+/// the mesh meet a continuation of their own kernels.
+template <int dim>
+Eigen::Matrix<double, dim, dim>
+sub_cell_smoothing_tensor(const typename fem::Solid<dim>::SubCell& cell, double h_over_dx);
+template <int dim>
+Eigen::Matrix<double, dim, dim> element_smoothing_tensor(const fem::Solid<dim>& solid,
+                                                         std::size_t c, double h_over_dx);
+
 /// Convert element c of `solid` (which loses it) into particles.
 template <int dim>
 sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,

@@ -98,8 +98,9 @@ void Hybrid<dim>::select_nodes(const sph::Particles<dim>* born) {
     }
   for (std::size_t k = 0; k < solid_.n_nodes(); ++k)
     if (m[k] > 0) h_node = std::max(h_node, node_h(k));
+  // (node_support_: the interface points' reach at the last evaluation, an ellipse's longest)
   support_sel_ = std::max({particles_.largest_support(), sph::CubicSpline<dim>::support * h_node,
-                           sph::CubicSpline<dim>::support * h_born});
+                           sph::CubicSpline<dim>::support * h_born, node_support_});
   margin_ = 0.5 * support_sel_;
   const double cell = support_sel_ + margin_;
   // the particles in cells of that size; a node is near if a particle is in its 3^dim cells
@@ -256,13 +257,27 @@ void Hybrid<dim>::update_interface(double dt_predict) {
         points.material[j] = solid_.cell_material(c);
         points.origin[j] = int(c);
         points.h[j] = opt_.convert.h_over_dx * std::pow(points.m[j] / points.rho[j], 1.0 / dim);
+        if (opt_.convert.asph) {
+          points.H.resize(j + 1);
+          points.H[j] =
+              whole ? element_smoothing_tensor(solid_, c, opt_.convert.h_over_dx)
+                    : sub_cell_smoothing_tensor<dim>(cells[std::size_t(q)], opt_.convert.h_over_dx);
+        }
         point_v_.push_back(points.v[j]);
       }
     }
   }
-  for (std::size_t j = 0; j < points.size(); ++j)
-    support = std::max(support, sph::CubicSpline<dim>::support * points.h[j]);
   node_h_ = points.h;
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    double h_max = points.h[j];
+    if (!points.H.empty()) { // an ellipse: its longest axis reaches, its shortest sets the step
+      Eigen::SelfAdjointEigenSolver<sph::MatD<dim>> es;
+      es.computeDirect(points.H[j], Eigen::EigenvaluesOnly); // (to a few digits is enough here)
+      h_max = es.eigenvalues().maxCoeff();
+      node_h_[j] = es.eigenvalues().minCoeff();
+    }
+    support = std::max(support, sph::CubicSpline<dim>::support * h_max);
+  }
   node_support_ = support;
   particles_.set_interface(points);
 }

@@ -251,18 +251,19 @@ bool ParticleSystem<dim>::lists_valid() const {
   constexpr double S = CubicSpline<dim>::support;
   for (std::size_t i = 0; i < p_.n_real; ++i)
     if (S * reach_length(i) + closing > list_radius_[i]) return false;
-  // interface points (isotropic kernels), at the end of the list radii of the build
+  // interface points, at the end of the list radii of the build
   const std::size_t first = list_radius_.size() - iface_.size();
   for (std::size_t k = 0; k < iface_.size(); ++k)
-    if (S * iface_.h[k] + closing > list_radius_[first + k]) return false;
+    if (S * iface_reach_[k] + closing > list_radius_[first + k]) return false;
   if (!prune_to_ellipses()) return true;
   // A pair left out of an ASPH list had |G_k^b x^b| >= S (1 + skin) for both k (b: at the build).
   // Now |G_k^b x| >= S (1 + skin) - |G_k^b|_2 closing, and |G_k x| >= |G_k^b x| / |G_k^b H_k|_2, with
   // |B|_2 <= 1 + |B - I|_F; the pair is still outside both supports while that bound is >= S.
   // (A ghost has its source's bounds: both are mirrored.)
-  if (H_at_build_.size() != p_.n_real) return false;
-  for (std::size_t i = 0; i < p_.n_real; ++i) {
-    const MatD<dim> B = G_at_build_[i] * p_.H[i];
+  // (the interface points' H, set anew each step, likewise)
+  if (H_at_build_.size() != p_.n_real + iface_.size()) return false;
+  for (std::size_t i = 0; i < H_at_build_.size(); ++i) {
+    const MatD<dim> B = G_at_build_[i] * (i < p_.n_real ? p_.H[i] : iface_.H[i - p_.n_real]);
     const double stretch = 1.0 + (B - MatD<dim>::Identity()).norm();
     if (S * (1.0 + opt_.neighbour_skin) - g_norm_at_build_[i] * closing < S * stretch) return false;
   }
@@ -296,6 +297,12 @@ void ParticleSystem<dim>::set_interface(const Particles<dim>& points) {
     for (std::size_t k = 0; k < iface_.size(); ++k) iface_.H[k] = iface_.h[k] * MatD<dim>::Identity();
   }
   if (!opt_.asph) iface_.H.clear();
+  iface_reach_ = iface_.h;
+  for (std::size_t k = 0; k < iface_.H.size(); ++k) {
+    Eigen::SelfAdjointEigenSolver<MatD<dim>> es;
+    es.computeDirect(iface_.H[k], Eigen::EigenvaluesOnly);
+    iface_reach_[k] = es.eigenvalues().maxCoeff();
+  }
   // they join p_ behind the ghosts at the next evaluation (update_neighbours)
 }
 
@@ -355,7 +362,7 @@ void ParticleSystem<dim>::update_neighbours() {
     const std::size_t first = interface_begin();
     for (std::size_t g = p_.n_real; g < first; ++g) list_radius_[g] = list_radius_[ghost_source_[g - p_.n_real][0]];
     for (std::size_t g = first; g < p_.size(); ++g)
-      list_radius_[g] = Kernel::support * p_.h[g] * (1.0 + opt_.neighbour_skin);
+      list_radius_[g] = Kernel::support * iface_reach_[g - first] * (1.0 + opt_.neighbour_skin);
     ++list_builds_;
     // ASPH with H evolved by the flow: keep the pairs inside either inflated ellipse (ghosts carry
     // mirrored H). The ideal-H blend moves H every step, which would rebuild every step: circles.
@@ -366,6 +373,7 @@ void ParticleSystem<dim>::update_neighbours() {
       const double reach2 = std::pow(Kernel::support * (1.0 + opt_.neighbour_skin), 2);
       search_.build(p_.x, p_.n_real, list_radius_, G, reach2);
       H_at_build_.assign(p_.H.begin(), p_.H.begin() + long(p_.n_real));
+      H_at_build_.insert(H_at_build_.end(), iface_.H.begin(), iface_.H.end());
       invert_build_tensors();
     } else {
       search_.build(p_.x, p_.n_real, list_radius_);
@@ -933,7 +941,8 @@ void ParticleSystem<dim>::restore(const Snapshot<dim>& s, bool any_count) {
   build_pair_index();
   if (opt_.asph) {
     if (s.h_lo.size() != p_.n_real || s.h_hi.size() != p_.n_real ||
-        (prune_to_ellipses() && s.H_at_build.size() != p_.n_real))
+        (prune_to_ellipses() && s.H_at_build.size() != p_.n_real &&
+         s.H_at_build.size() != p_.n_real + s.interface_x_at_build.size()))
       throw std::invalid_argument("restart: the checkpoint lacks the ASPH eigenvalue ranges or list tensors");
     h_lo_ = s.h_lo;
     H_at_build_ = s.H_at_build;

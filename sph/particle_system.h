@@ -238,6 +238,7 @@ private:
   std::size_t pair_interactions_ = 0;
   std::vector<std::array<int, 2>> ghost_source_; ///< (real particle, wall) of each ghost
   Particles<dim> iface_;                       ///< interface points, behind the ghosts in p_
+  std::vector<double> iface_reach_; ///< each interface point's h, or its H's largest eigenvalue
   std::vector<Vec<dim>> iface_x_at_build_;     ///< their positions when the lists were built
   std::vector<Vec<dim>> iface_force_;
   std::vector<double> iface_power_;
@@ -274,7 +275,8 @@ private:
   std::vector<MatD<dim>> H_half_;
   // ASPH lists keep the pairs inside either particle's ellipse |G x| < support (1 + skin), with G
   // as it was at the build; they stay valid while H's change since then cannot have closed the skin.
-  std::vector<MatD<dim>> H_at_build_; ///< H of the real particles at the build
+  /// H of the real particles, then of the interface points, at the build
+  std::vector<MatD<dim>> H_at_build_;
   std::vector<MatD<dim>> G_at_build_; ///< its inverse
   std::vector<double> g_norm_at_build_; ///< |G_at_build|_2 = 1 / smallest eigenvalue of H there
   /// ASPH: the inverses of H_at_build_ (after a build or a restore).

@@ -254,14 +254,16 @@ TEST(Hybrid, ParticlesBornFarFromTheOthersFindTheirInterfaceNodesAtOnce) {
 }
 
 /// Net forces at t = 0 beside the interface of a block of iron at rest at 0.99 GPa (e = 70 kJ/kg),
-/// n^(dim-1) x 2m elements of side a, whose lower m layers have converted into 2^dim SPH particles
-/// per element; over p times the spacing, on the rows within 1.5 a of the interface (y = m a),
-/// and on those 1.5 a to 4 a from it, within `lateral` of the block's axis (away from its free
-/// sides). Returns {nodes, particles, further in}.
+/// n^(dim-1) x 2m elements of side a (`stretch` a along x), whose lower m layers have converted
+/// into 2^dim SPH (or ASPH) particles per element; over p times the area a row's point carries, on
+/// the rows within 1.5 a of the interface (y = m a), and on those 1.5 a to 4 a from it, within
+/// `lateral` of the block's axis (away from its free sides). Returns {nodes, particles, further
+/// in}.
 template <int dim>
 std::array<double, 3> interface_residuals(coupling::InterfacePoints mode, unsigned n, unsigned m,
                                           double lateral, int per_element = 1 << dim,
-                                          double band = 1.5) {
+                                          double band = 1.5, bool asph = false,
+                                          double stretch = 1) {
   const double a = 0.5e-3;
   fem::FemOptions keep;
   keep.keep_failed = true;
@@ -270,14 +272,17 @@ std::array<double, 3> interface_residuals(coupling::InterfacePoints mode, unsign
   counts[1] = 2 * m;
   dealii::Point<dim> hi;
   for (int d = 0; d < dim; ++d)
-    hi[d] = counts[std::size_t(d)] * a;
+    hi[d] = counts[std::size_t(d)] * a * (d == 0 ? stretch : 1);
   dealii::GridGenerator::subdivided_hyper_rectangle(solid.triangulation(), counts,
                                                     dealii::Point<dim>(), hi);
   solid.setup({{0, fem::Vec<dim>::Zero(), 70000.0}});
-  sph::ParticleSystem<dim> particles({iron()}, {}, {}, {});
+  sph::SphOptions so;
+  so.asph = asph;
+  sph::ParticleSystem<dim> particles({iron()}, so, {}, {});
   coupling::HybridOptions opt;
   opt.interface = mode;
   opt.convert.per_element = per_element;
+  opt.convert.asph = asph;
   coupling::Hybrid<dim> hybrid(solid, particles, opt);
   hybrid.initialise();
   std::vector<std::size_t> lower;
@@ -290,14 +295,16 @@ std::array<double, 3> interface_residuals(coupling::InterfacePoints mode, unsign
   EXPECT_GT(p, 0.99e9);
   auto inside = [&](const auto& x) {
     for (int d = 0; d < dim; ++d)
-      if (d != 1 && std::abs(x[d] - 0.5 * n * a) > lateral) return false;
+      if (d != 1 && std::abs(x[d] - 0.5 * n * a * (d == 0 ? stretch : 1)) > lateral)
+        return false;
     return true;
   };
+  auto area = [&](double s) { return std::pow(s, dim - 1) * stretch; };
   std::array<double, 3> worst{0, 0, 0};
   for (std::size_t k = 0; k < solid.n_nodes(); ++k) {
     const auto& x = solid.positions()[k];
     const double f =
-        solid.nodal_masses()[k] * solid.accelerations()[k].norm() / (p * std::pow(a, dim - 1));
+        solid.nodal_masses()[k] * solid.accelerations()[k].norm() / (p * area(a));
     if (!inside(x) || x[1] - y0 > 4 * a) continue;
     double& w = x[1] - y0 < 1.5 * a ? worst[0] : worst[2];
     w = std::max(w, f);
@@ -305,7 +312,7 @@ std::array<double, 3> interface_residuals(coupling::InterfacePoints mode, unsign
   for (std::size_t i = 0; i < particles.n_real(); ++i) {
     const auto& x = particles.particles().x[i];
     const double f = particles.particles().m[i] * particles.rates().dv[i].norm() /
-                     (p * std::pow(spacing, dim - 1));
+                     (p * area(spacing));
     if (!inside(x) || y0 - x[1] > (band + 2.5) * a) continue;
     double& w = y0 - x[1] < band * a ? worst[1] : worst[2];
     w = std::max(w, f);
@@ -346,4 +353,30 @@ TEST(Hybrid, SubCellInterfaceHoldsAUniformStress) {
       }
     }
   }
+}
+
+TEST(Hybrid, AnisotropicSubCellInterfaceHoldsAUniformStress) {
+  // The same block, its elements twice as wide as tall, converted into ASPH particles: their H is
+  // the sub-cell's shape (1.2 a along x, 0.6 a along y), and the sub-cell interface points must
+  // carry that H too for the particles beside the mesh to see a continuation of their lattice.
+  // Measured: particles 9.6e-15 (2D), 2.1e-14 (3D); nodes 9.2e-3 and 1.8e-2, the traction deficit
+  // of the isotropic test. With the points' H isotropic, h from their volume: particles 0.10 (2D)
+  // and 7.0e-2 (3D), and one per element 7.5e-3 on the third row (a centre's circle of radius
+  // 2.4 sqrt(2) a reached it, where the particles' ellipses reach 2.4 a across the rows).
+  const double a = 0.5e-3;
+  for (const int per : {4, 1}) {
+    const auto r = interface_residuals<2>(coupling::InterfacePoints::sub_cells, 20, 8, 10 * a, per,
+                                          per == 1 ? 2.5 : 1.5, true, 2.0);
+    std::printf("2D ASPH, elements 2:1, %d per element: nodes %.2e, particles %.2e; further in "
+                "%.2e\n",
+                per, r[0], r[1], r[2]);
+    EXPECT_LT(r[2], 1e-12);
+    EXPECT_LT(r[1], 1e-12);
+  }
+  const auto r3 = interface_residuals<3>(coupling::InterfacePoints::sub_cells, 12, 6, 4 * a, 8,
+                                         1.5, true, 2.0);
+  std::printf("3D ASPH, elements 2:1:1: nodes %.2e, particles %.2e; further in %.2e\n", r3[0],
+              r3[1], r3[2]);
+  EXPECT_LT(r3[2], 1e-12);
+  EXPECT_LT(r3[1], 1e-12);
 }
