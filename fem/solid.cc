@@ -38,7 +38,11 @@ Mat3 embed(const Eigen::Matrix<double, dim, dim>& m) {
 
 /// The element's characteristic length for the stable step: V / (sqrt(dim) x its largest face),
 /// so that a square or cube of side a gets a / sqrt(dim), the limit of the fully integrated Q1
-/// element with lumped mass; a flattened element gets its thickness.
+/// element with lumped mass; a flattened element gets its thickness. Unequal nodal masses (an
+/// initial shape that is not a parallelogram) raise omega_max by up to sqrt(mean / smallest
+/// share), and the step takes that factor (step_mass_factor_). bench/element_step.py compares
+/// the step with the exact 2 / omega_max of random elements: at most 1.0025 of it with equal
+/// masses, 1.087 with unequal masses and no factor, 0.948 with the factor (quads, iron).
 template <int dim>
 double characteristic_length(const std::array<Vec<dim>, (1 << dim)>& X, double volume) {
   double face = 0;
@@ -129,6 +133,7 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
   f_int_.assign(x_.size(), Vec<dim>::Zero());
   alive_.assign(n, 1);
   node_mass_share_.assign(n, {});
+  step_mass_factor_.assign(n, 1.0);
   qp_mass_.assign(n, {});
   qp_data_.initialize(tria_.begin_active(), tria_.end(), qpoints_per_cell);
   qp_.resize(n * qpoints_per_cell);
@@ -175,6 +180,10 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
     }
     volume_[c] = volume;
     mass_[c] = mat.density * volume;
+    const auto& share = node_mass_share_[c];
+    // (a parallelogram's shares are equal: its round-off does not move the step)
+    const double f = *std::min_element(share.begin(), share.end()) * nodes_per_cell / mass_[c];
+    step_mass_factor_[c] = f > 1.0 - 1e-12 ? 1.0 : std::sqrt(f);
     rho_[c] = mat.density;
     e_[c] = part.internal_energy;
     const auto st = mat.eos->evaluate(rho_[c], e_[c]);
@@ -290,7 +299,7 @@ void Solid<dim>::compute_forces(double dt) {
     const double c_l = std::sqrt(c_[c] * c_[c] + 4.0 * G / (3.0 * rho));
     const double qv =
         div < 0 ? opt_.q_linear * c_[c] + opt_.q_quadratic * opt_.q_quadratic * l * (-div) : 0.0;
-    dt_cell_[c] = l / (qv + std::sqrt(qv * qv + c_l * c_l));
+    dt_cell_[c] = step_mass_factor_[c] * l / (qv + std::sqrt(qv * qv + c_l * c_l));
 
     // internal forces f_a = -int sigma grad N_a dV, the pressure constant over the element
     auto& f = cell_force_[c];

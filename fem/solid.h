@@ -273,6 +273,9 @@ class Solid {
   std::vector<int> part_;
   std::vector<double> mass_, volume_, rho_, e_, p_, c_, jac_ratio_;
   std::vector<double> dt_cell_, dt_cell0_;
+  /// sqrt(smallest lumped mass share / the mean share) of each element: its stable step shrinks
+  /// by this where the initial shape gives its nodes unequal masses
+  std::vector<double> step_mass_factor_;
   std::vector<QuadraturePointHistory*> qp_;
   std::vector<int> alive_; ///< 1 while the element counts
   std::vector<std::array<double, nodes_per_cell>>

@@ -9,6 +9,7 @@
 
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/tria.h>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -199,6 +200,51 @@ TEST(FemSolid, ElasticWaveInABarArrivesAtLOverCL) {
   // of the half-step velocity, the error is 1.5e2).
   EXPECT_LT(worst, 5e-5);
   EXPECT_GT(walls, row);
+}
+
+TEST(FemSolid, StableStepHoldsOnAnElementWithUnequalNodalMasses) {
+  // A thin skewed quad (in mm) from a random search (bench/element_step.py) with iron's moduli:
+  // its initial shape gives its nodes unequal lumped masses (the lightest 0.68 of the mean), and
+  // without the mass factor its highest mode has omega dt / 2 = 1.06 at CFL 1,
+  // which the leapfrog amplifies about twofold a step. With the step's factor sqrt(smallest /
+  // mean share) omega dt / 2 is 0.88. A free element, rung by a small deviatoric stress at each
+  // Gauss point, 400 steps at CFL 1, no bulk viscosity: its kinetic energy must stay below the
+  // strain energy it started with. (Without the factor: its kinetic energy reaches 6e9 times
+  // that before it inverts.)
+  fem::FemOptions opt;
+  opt.cfl = 1.0;
+  opt.q_linear = opt.q_quadratic = 0;
+  const double G = 80e9;
+  fem::Solid<2> solid({elastic(7850, 3630, G)}, opt, {});
+  const std::vector<dealii::Point<2>> vertices = {{0.0, 0.0},
+                                                  {0.8216e-3, -0.0546e-3},
+                                                  {0.6645e-3, 0.0958e-3},
+                                                  {1.4666e-3, 0.2025e-3}};
+  std::vector<dealii::CellData<2>> cells(1);
+  cells[0].vertices = {0, 1, 2, 3};
+  solid.triangulation().create_triangulation(vertices, cells, dealii::SubCellData());
+  solid.setup({{0, fem::Vec<2>::Zero(), 0.0}});
+  double strain_energy = 0;
+  for (int q = 0; q < 4; ++q) {
+    Mat3 s = Mat3::Zero();
+    s(0, 0) = 1e6 * (q + 1);
+    s(1, 1) = -0.5e6 * (3 - q);
+    s(2, 2) = -s(0, 0) - s(1, 1);
+    s(0, 1) = s(1, 0) = 0.7e6 * (q % 2 ? 1 : -1);
+    solid.qp_history(0, q).s = s;
+    strain_energy += s.squaredNorm() / (4 * G) * solid.gauss_points(0)[q].mass / 7850;
+  }
+  solid.initialise();
+  double peak = 0;
+  EXPECT_NO_THROW(for (int n = 0; n < 400; ++n) {
+    solid.advance(solid.stable_time_step().dt);
+    peak = std::max(peak, solid.totals().kinetic);
+  });
+  std::printf("element with unequal masses at CFL 1: peak kinetic energy %.3e J, strain energy "
+              "at the start %.3e J\n",
+              peak, strain_energy);
+  EXPECT_LT(peak, strain_energy);
+  EXPECT_GT(peak, 1e-3 * strain_energy); // it did ring
 }
 
 TEST(FemSolid, TheNonFiniteGuardNamesTheFirstBadElement) {
