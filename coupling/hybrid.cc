@@ -267,19 +267,15 @@ void Hybrid<dim>::update_interface(double dt_predict) {
       }
     }
   }
-  node_h_ = points.h;
-  for (std::size_t j = 0; j < points.size(); ++j) {
-    double h_max = points.h[j];
-    if (!points.H.empty()) { // an ellipse: its longest axis reaches, its shortest sets the step
-      Eigen::SelfAdjointEigenSolver<sph::MatD<dim>> es;
-      es.computeDirect(points.H[j], Eigen::EigenvaluesOnly); // (to a few digits is enough here)
-      h_max = es.eigenvalues().maxCoeff();
-      node_h_[j] = es.eigenvalues().minCoeff();
-    }
-    support = std::max(support, sph::CubicSpline<dim>::support * h_max);
+  particles_.set_interface(points);
+  // a point's longest kernel axis reaches, its shortest sets the step
+  const auto& axes = particles_.interface_axes();
+  node_h_.resize(axes.size());
+  for (std::size_t j = 0; j < axes.size(); ++j) {
+    node_h_[j] = axes[j][0];
+    support = std::max(support, sph::CubicSpline<dim>::support * axes[j][1]);
   }
   node_support_ = support;
-  particles_.set_interface(points);
 }
 
 template <int dim>

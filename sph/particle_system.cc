@@ -254,7 +254,7 @@ bool ParticleSystem<dim>::lists_valid() const {
   // interface points, at the end of the list radii of the build
   const std::size_t first = list_radius_.size() - iface_.size();
   for (std::size_t k = 0; k < iface_.size(); ++k)
-    if (S * iface_reach_[k] + closing > list_radius_[first + k]) return false;
+    if (S * iface_axes_[k][1] + closing > list_radius_[first + k]) return false;
   if (!prune_to_ellipses()) return true;
   // A pair left out of an ASPH list had |G_k^b x^b| >= S (1 + skin) for both k (b: at the build).
   // Now |G_k^b x| >= S (1 + skin) - |G_k^b|_2 closing, and |G_k x| >= |G_k^b x| / |G_k^b H_k|_2, with
@@ -292,17 +292,20 @@ void ParticleSystem<dim>::set_interface(const Particles<dim>& points) {
                                   std::to_string(materials_.size()) + " materials");
   iface_ = points;
   iface_.n_real = iface_.size();
-  if (opt_.asph && iface_.H.size() != iface_.size()) {
+  const bool own_h = opt_.asph && iface_.H.size() == iface_.size(); // the caller's ellipses
+  iface_axes_.resize(iface_.size());
+  for (std::size_t k = 0; k < iface_.size(); ++k) {
+    iface_axes_[k] = {iface_.h[k], iface_.h[k]};
+    if (!own_h) continue;
+    Eigen::SelfAdjointEigenSolver<MatD<dim>> es; // (to a few digits is enough here)
+    es.computeDirect(iface_.H[k], Eigen::EigenvaluesOnly);
+    iface_axes_[k] = {es.eigenvalues().minCoeff(), es.eigenvalues().maxCoeff()};
+  }
+  if (opt_.asph && !own_h) { // circles of radius h
     iface_.H.resize(iface_.size());
     for (std::size_t k = 0; k < iface_.size(); ++k) iface_.H[k] = iface_.h[k] * MatD<dim>::Identity();
   }
   if (!opt_.asph) iface_.H.clear();
-  iface_reach_ = iface_.h;
-  for (std::size_t k = 0; k < iface_.H.size(); ++k) {
-    Eigen::SelfAdjointEigenSolver<MatD<dim>> es;
-    es.computeDirect(iface_.H[k], Eigen::EigenvaluesOnly);
-    iface_reach_[k] = es.eigenvalues().maxCoeff();
-  }
   // they join p_ behind the ghosts at the next evaluation (update_neighbours)
 }
 
@@ -362,7 +365,7 @@ void ParticleSystem<dim>::update_neighbours() {
     const std::size_t first = interface_begin();
     for (std::size_t g = p_.n_real; g < first; ++g) list_radius_[g] = list_radius_[ghost_source_[g - p_.n_real][0]];
     for (std::size_t g = first; g < p_.size(); ++g)
-      list_radius_[g] = Kernel::support * iface_reach_[g - first] * (1.0 + opt_.neighbour_skin);
+      list_radius_[g] = Kernel::support * iface_axes_[g - first][1] * (1.0 + opt_.neighbour_skin);
     ++list_builds_;
     // ASPH with H evolved by the flow: keep the pairs inside either inflated ellipse (ghosts carry
     // mirrored H). The ideal-H blend moves H every step, which would rebuild every step: circles.

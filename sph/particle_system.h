@@ -144,6 +144,8 @@ public:
   const std::vector<InterfacePair>& interface_pairs() const { return iface_pairs_; }
   /// The interface points as last set.
   const Particles<dim>& interface_points() const { return iface_; }
+  /// Their shortest and longest kernel axes (h, h; ASPH: H's smallest and largest eigenvalue).
+  const std::vector<std::array<double, 2>>& interface_axes() const { return iface_axes_; }
 
   /// The largest stable step: CFL on h / (c_L + viscous signal), sqrt(h / |a|), and, in
   /// expansion, rho / |drho/dt| (each times the Courant number).
@@ -238,7 +240,8 @@ private:
   std::size_t pair_interactions_ = 0;
   std::vector<std::array<int, 2>> ghost_source_; ///< (real particle, wall) of each ghost
   Particles<dim> iface_;                       ///< interface points, behind the ghosts in p_
-  std::vector<double> iface_reach_; ///< each interface point's h, or its H's largest eigenvalue
+  /// each interface point's shortest and longest axis: h, h, or H's extreme eigenvalues
+  std::vector<std::array<double, 2>> iface_axes_;
   std::vector<Vec<dim>> iface_x_at_build_;     ///< their positions when the lists were built
   std::vector<Vec<dim>> iface_force_;
   std::vector<double> iface_power_;
