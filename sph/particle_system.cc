@@ -469,28 +469,24 @@ void ParticleSystem<dim>::interface_reactions() {
   if (k_n == 0) return;
   // serial, in list order: the same sums for any number of threads
   const bool art = opt_.artificial_stress > 0;
-  for (std::size_t i = 0; i < p_.n_real; ++i) {
-    const auto& list = search_.neighbours(i);
-    const PairTerms* terms = pair_.data() + list_offset_[i];
-    for (std::size_t k = 0; k < list.size(); ++k) {
-      const std::size_t j = std::size_t(list[k]);
-      if (j < first || !terms[k].inside) continue;
-      const PairTerms& t = terms[k];
-      const double mm = p_.m[i] * p_.m[j];
-      const Vec<dim> sig_j_grad = sig_[j] * t.grad;
-      // the force on i from j, as in pair_loop, and its reaction on j
-      Vec<dim> f = mm * (sig_[i] * t.grad + sig_j_grad - t.pi * t.grad);
-      const Vec<dim> vij = p_.v[i] - p_.v[j];
-      double power = mm * (-vij.dot(sig_j_grad) + 0.5 * t.pi * vij.dot(t.grad));
-      if (art) {
-        const Vec<dim> a_grad = t.fn * ((art_[i] + art_[j]) * t.grad);
-        f += mm * a_grad;
-        power -= 0.5 * mm * vij.dot(a_grad);
-      }
-      iface_force_[j - first] -= f;
-      iface_power_[j - first] += power;
-      iface_pairs_.push_back({j - first, i, -f});
+  for (const auto& [i, e] : iface_entries_) {
+    const PairTerms& t = pair_[e];
+    if (!t.inside) continue;
+    const std::size_t j = std::size_t(search_.neighbours(i)[e - list_offset_[i]]);
+    const double mm = p_.m[i] * p_.m[j];
+    const Vec<dim> sig_j_grad = sig_[j] * t.grad;
+    // the force on i from j, as in pair_loop, and its reaction on j
+    Vec<dim> f = mm * (sig_[i] * t.grad + sig_j_grad - t.pi * t.grad);
+    const Vec<dim> vij = p_.v[i] - p_.v[j];
+    double power = mm * (-vij.dot(sig_j_grad) + 0.5 * t.pi * vij.dot(t.grad));
+    if (art) {
+      const Vec<dim> a_grad = t.fn * ((art_[i] + art_[j]) * t.grad);
+      f += mm * a_grad;
+      power -= 0.5 * mm * vij.dot(a_grad);
     }
+    iface_force_[j - first] -= f;
+    iface_power_[j - first] += power;
+    iface_pairs_.push_back({j - first, i, -f});
   }
 }
 
@@ -521,6 +517,12 @@ void ParticleSystem<dim>::build_pair_index() {
   for (std::size_t i = 0; i < n; ++i) list_offset_[i + 1] = list_offset_[i] + search_.neighbours(i).size();
   mirror_.assign(list_offset_[n], -1);
   pair_.resize(list_offset_[n]);
+  iface_entries_.clear();
+  for (std::size_t i = 0, first = interface_begin(); i < n; ++i) {
+    const auto& list = search_.neighbours(i);
+    for (std::size_t k = 0; k < list.size(); ++k)
+      if (std::size_t(list[k]) >= first) iface_entries_.push_back({i, list_offset_[i] + k});
+  }
   // lists are symmetric among real particles (|x_ij| < max(R_i, R_j)), so j -> i exists
   auto asymmetric = [](std::size_t i, int j) {
     return std::logic_error("neighbour lists are not symmetric at particles " + std::to_string(i) +
