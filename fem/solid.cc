@@ -36,13 +36,15 @@ Mat3 embed(const Eigen::Matrix<double, dim, dim>& m) {
   return out;
 }
 
-/// The element's characteristic length for the stable step: V / (sqrt(dim) x its largest face),
-/// so that a square or cube of side a gets a / sqrt(dim), the limit of the fully integrated Q1
-/// element with lumped mass; a flattened element gets its thickness. Unequal nodal masses (an
-/// initial shape that is not a parallelogram) raise omega_max by up to sqrt(mean / smallest
-/// share), and the step takes that factor (step_mass_factor_). bench/element_step.py compares
-/// the step with the exact 2 / omega_max of random elements: at most 1.0025 of it with equal
-/// masses, 1.087 with unequal masses and no factor, 0.948 with the factor (quads, iron).
+/// The element's characteristic length: V / (sqrt(dim) x its largest face), so that a square or
+/// cube of side a gets a / sqrt(dim), the limit of the fully integrated Q1 element with lumped
+/// mass; a flattened element gets its thickness. It sizes the bulk viscosity, and is one of the
+/// two lengths of the stable step. Unequal nodal masses (an initial shape that is not a
+/// parallelogram) raise omega_max by up to sqrt(mean / smallest share), and the step takes that
+/// factor (step_mass_factor_). The step's other length (stiffness_length) is the larger on
+/// flattened elements. bench/element_step.py compares the step with the exact 2 / omega_max of
+/// random elements: this length alone at most 1.0025 of it with equal masses, 1.087 with unequal
+/// masses and no factor, 0.948 with the factor; the step taken 0.952 (quads, iron).
 template <int dim>
 double characteristic_length(const std::array<Vec<dim>, (1 << dim)>& X, double volume) {
   double face = 0;
@@ -61,6 +63,30 @@ double characteristic_length(const std::array<Vec<dim>, (1 << dim)>& X, double v
     }
   }
   return volume / (std::sqrt(double(dim)) * face);
+}
+
+/// The step length 2 c_L / omega from an upper bound of the element's highest frequency with
+/// lumped mass M: omega^2 <= K b.M^-1 b / V + (4/3) G sum_q dV_q sum_a |grad N_a(q)|^2 / m_a,
+/// b_a = int grad N_a dV. The first term is the mean dilatation's frequency, exactly; the second
+/// bounds the deviatoric stiffness's (4/3 is reached by a thin element, in uniaxial strain through
+/// its thickness). Tight for flattened elements, where V / (sqrt(dim) x largest face) is not.
+template <int dim, std::size_t nq, std::size_t nn>
+double stiffness_length(const std::array<std::array<Vec<dim>, nn>, nq>& grad,
+                        const std::array<double, nq>& dV, double volume,
+                        const std::array<double, nn>& mass, double bulk, double G, double c_l) {
+  double s_vol = 0, s_dev = 0;
+  for (std::size_t a = 0; a < nn; ++a) {
+    Vec<dim> b = Vec<dim>::Zero();
+    double g2 = 0;
+    for (std::size_t q = 0; q < nq; ++q) {
+      b += dV[q] * grad[q][a];
+      g2 += dV[q] * grad[q][a].squaredNorm();
+    }
+    s_vol += b.squaredNorm() / mass[a];
+    s_dev += g2 / mass[a];
+  }
+  const double omega2 = bulk * s_vol / volume + (4.0 / 3.0) * G * s_dev;
+  return omega2 > 0 ? 2.0 * c_l / std::sqrt(omega2) : std::numeric_limits<double>::infinity();
 }
 
 } // namespace
@@ -299,7 +325,11 @@ void Solid<dim>::compute_forces(double dt) {
     const double c_l = std::sqrt(c_[c] * c_[c] + 4.0 * G / (3.0 * rho));
     const double qv =
         div < 0 ? opt_.q_linear * c_[c] + opt_.q_quadratic * opt_.q_quadratic * l * (-div) : 0.0;
-    dt_cell_[c] = step_mass_factor_[c] * l / (qv + std::sqrt(qv * qv + c_l * c_l));
+    // a second bound from the element's own stiffness (see stiffness_length)
+    const double l_step = std::max(step_mass_factor_[c] * l,
+                                   stiffness_length(grad, dV, volume, node_mass_share_[c],
+                                                    rho * c_[c] * c_[c], G, c_l));
+    dt_cell_[c] = l_step / (qv + std::sqrt(qv * qv + c_l * c_l));
 
     // internal forces f_a = -int sigma grad N_a dV, the pressure constant over the element
     auto& f = cell_force_[c];

@@ -202,30 +202,23 @@ TEST(FemSolid, ElasticWaveInABarArrivesAtLOverCL) {
   EXPECT_GT(walls, row);
 }
 
-TEST(FemSolid, StableStepHoldsOnAnElementWithUnequalNodalMasses) {
-  // A thin skewed quad (in mm) from a random search (bench/element_step.py) with iron's moduli:
-  // its initial shape gives its nodes unequal lumped masses (the lightest 0.68 of the mean), and
-  // without the mass factor its highest mode has omega dt / 2 = 1.06 at CFL 1,
-  // which the leapfrog amplifies about twofold a step. With the step's factor sqrt(smallest /
-  // mean share) omega dt / 2 is 0.88. A free element, rung by a small deviatoric stress at each
-  // Gauss point, 400 steps at CFL 1, no bulk viscosity: its kinetic energy must stay below the
-  // strain energy it started with. (Without the factor: its kinetic energy reaches 6e9 times
-  // that before it inverts.)
+/// One free iron element (vertices in deal.II's lexicographic order), rung by a small deviatoric
+/// stress at each Gauss point and run 400 steps at `cfl` with no bulk viscosity: its peak kinetic
+/// energy over the strain energy it started with (infinite if it inverted).
+template <int dim>
+double ring_element(const std::vector<dealii::Point<dim>>& vertices, double cfl) {
   fem::FemOptions opt;
-  opt.cfl = 1.0;
+  opt.cfl = cfl;
   opt.q_linear = opt.q_quadratic = 0;
   const double G = 80e9;
-  fem::Solid<2> solid({elastic(7850, 3630, G)}, opt, {});
-  const std::vector<dealii::Point<2>> vertices = {{0.0, 0.0},
-                                                  {0.8216e-3, -0.0546e-3},
-                                                  {0.6645e-3, 0.0958e-3},
-                                                  {1.4666e-3, 0.2025e-3}};
-  std::vector<dealii::CellData<2>> cells(1);
-  cells[0].vertices = {0, 1, 2, 3};
+  fem::Solid<dim> solid({elastic(7850, 3630, G)}, opt, {});
+  std::vector<dealii::CellData<dim>> cells(1);
+  for (unsigned v = 0; v < vertices.size(); ++v)
+    cells[0].vertices[v] = v;
   solid.triangulation().create_triangulation(vertices, cells, dealii::SubCellData());
-  solid.setup({{0, fem::Vec<2>::Zero(), 0.0}});
+  solid.setup({{0, fem::Vec<dim>::Zero(), 0.0}});
   double strain_energy = 0;
-  for (int q = 0; q < 4; ++q) {
+  for (int q = 0; q < fem::Solid<dim>::qpoints_per_cell; ++q) {
     Mat3 s = Mat3::Zero();
     s(0, 0) = 1e6 * (q + 1);
     s(1, 1) = -0.5e6 * (3 - q);
@@ -236,15 +229,55 @@ TEST(FemSolid, StableStepHoldsOnAnElementWithUnequalNodalMasses) {
   }
   solid.initialise();
   double peak = 0;
-  EXPECT_NO_THROW(for (int n = 0; n < 400; ++n) {
-    solid.advance(solid.stable_time_step().dt);
-    peak = std::max(peak, solid.totals().kinetic);
-  });
-  std::printf("element with unequal masses at CFL 1: peak kinetic energy %.3e J, strain energy "
-              "at the start %.3e J\n",
-              peak, strain_energy);
-  EXPECT_LT(peak, strain_energy);
+  try {
+    for (int n = 0; n < 400; ++n) {
+      solid.advance(solid.stable_time_step().dt);
+      peak = std::max(peak, solid.totals().kinetic);
+    }
+  } catch (const fem::ElementError&) {
+    return std::numeric_limits<double>::infinity();
+  }
   EXPECT_GT(peak, 1e-3 * strain_energy); // it did ring
+  return peak / strain_energy;
+}
+
+TEST(FemSolid, StableStepHoldsOnAnElementWithUnequalNodalMasses) {
+  // A thin skewed quad (in mm) from a random search (bench/element_step.py) with iron's moduli:
+  // its initial shape gives its nodes unequal lumped masses (the lightest 0.68 of the mean), and
+  // without the mass factor its highest mode has omega dt / 2 = 1.06 at CFL 1,
+  // which the leapfrog amplifies about twofold a step. With the step's factor sqrt(smallest /
+  // mean share) omega dt / 2 is 0.88 (0.93 from the stiffness length, the larger, taken). At
+  // CFL 1 its kinetic energy must stay below the strain energy it started with. (Without the
+  // factor and the stiffness length: its kinetic energy reaches 6e9 times that before it inverts.)
+  const double peak = ring_element<2>({{0.0, 0.0},
+                                       {0.8216e-3, -0.0546e-3},
+                                       {0.6645e-3, 0.0958e-3},
+                                       {1.4666e-3, 0.2025e-3}},
+                                      1.0);
+  std::printf("element with unequal masses at CFL 1: peak kinetic / initial strain energy %.3e\n",
+              peak);
+  EXPECT_LT(peak, 1.0);
+}
+
+TEST(FemSolid, StepComesCloseToItsBoundOnFlattenedElements) {
+  // A 1 x 0.2 mm rectangle and a 1 x 1 x 0.2 mm box of iron: the stiffness length gives them
+  // 0.908 and 0.817 of the exact 2 / omega_max at CFL 1 (bench/element_step.py), where
+  // V / (sqrt(dim) x largest face) gives 0.708 and 0.579. So each is stable at CFL 1, and unstable
+  // at CFL 1.2 (2D, 1.09 of the bound) and 1.35 (3D, 1.10): there the face length alone would
+  // still be stable (0.85, 0.78 of the bound).
+  const std::vector<dealii::Point<2>> rect = {{0, 0}, {1e-3, 0}, {0, 0.2e-3}, {1e-3, 0.2e-3}};
+  std::vector<dealii::Point<3>> box;
+  for (int v = 0; v < 8; ++v)
+    box.emplace_back(v & 1 ? 1e-3 : 0.0, v & 2 ? 1e-3 : 0.0, v & 4 ? 0.2e-3 : 0.0);
+  const double r2 = ring_element<2>(rect, 1.0), r2_over = ring_element<2>(rect, 1.2);
+  const double r3 = ring_element<3>(box, 1.0), r3_over = ring_element<3>(box, 1.35);
+  std::printf("flattened elements, peak kinetic / initial strain energy: quad %.3e at CFL 1, "
+              "%.3e at 1.2; hexahedron %.3e at CFL 1, %.3e at 1.35\n",
+              r2, r2_over, r3, r3_over);
+  EXPECT_LT(r2, 1.0);
+  EXPECT_LT(r3, 1.0);
+  EXPECT_GT(r2_over, 1e6);
+  EXPECT_GT(r3_over, 1e6);
 }
 
 TEST(FemSolid, TheNonFiniteGuardNamesTheFirstBadElement) {
