@@ -518,10 +518,15 @@ void ParticleSystem<dim>::build_pair_index() {
   mirror_.assign(list_offset_[n], -1);
   pair_.resize(list_offset_[n]);
   iface_entries_.clear();
+  owned_.clear();
+  owned_offset_.assign(n + 1, 0);
   for (std::size_t i = 0, first = interface_begin(); i < n; ++i) {
     const auto& list = search_.neighbours(i);
-    for (std::size_t k = 0; k < list.size(); ++k)
+    for (std::size_t k = 0; k < list.size(); ++k) {
       if (std::size_t(list[k]) >= first) iface_entries_.push_back({i, list_offset_[i] + k});
+      if (std::size_t(list[k]) >= i) owned_.push_back(std::uint32_t(k));
+    }
+    owned_offset_[i + 1] = owned_.size();
   }
   // lists are symmetric among real particles (|x_ij| < max(R_i, R_j)), so j -> i exists
   auto asymmetric = [](std::size_t i, int j) {
@@ -590,9 +595,9 @@ void ParticleSystem<dim>::pair_terms(const Smoothing& smoothing) {
     const auto& list = search_.neighbours(std::size_t(i));
     const Vec<dim> xi = p_.x[i], vi = p_.v[i];
     const double rhoi = p_.rho[i], ci = p_.c[i];
-    for (std::size_t k = 0; k < list.size(); ++k) {
+    for (std::size_t o = owned_offset_[i]; o < owned_offset_[i + 1]; ++o) {
+      const std::size_t k = owned_[o];
       const int j = list[k];
-      if (j < i) continue;
       const std::size_t e = list_offset_[i] + k;
       const long back = mirror_[e];
       PairTerms t{Vec<dim>::Zero(), 0.0, 0.0, 0.0, 0.0, false};

@@ -23,6 +23,7 @@
 #include "sph/smoothing.h"
 
 #include <array>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -267,6 +268,11 @@ private:
   };
   std::vector<std::size_t> list_offset_; ///< first entry of particle i's list (real particles, + end)
   std::vector<long> mirror_;             ///< entry of j -> i for entry i -> j (-1: j is a ghost)
+  /// The entries each particle evaluates (j >= i: the lower index of a pair, and every ghost and
+  /// interface point), as positions in its list, from owned_offset_[i]: the pair terms' loop
+  /// visits these alone, with no branch on the list's (cell-ordered, unpredictable) index order.
+  std::vector<std::uint32_t> owned_;
+  std::vector<std::size_t> owned_offset_;
   std::vector<PairTerms> pair_;
   long steps_ = 0;
   long list_builds_ = 0;
