@@ -97,6 +97,7 @@ std::unique_ptr<fem::Solid<dim>> build_solid(const problems::Scene& scene,
       wall.normal[d] = w.normal[d];
     }
     wall.friction = w.friction;
+    wall.symmetry = w.symmetry;
     walls.push_back(wall);
   }
   std::vector<const problems::BodySpec*> meshed;

@@ -96,8 +96,12 @@ Solid<dim>::Solid(std::vector<materials::Material> materials, FemOptions options
                   std::vector<Wall<dim>> walls)
     : materials_(std::move(materials)), opt_(options), walls_(std::move(walls)),
       fe_(dealii::FE_Q<dim>(1), dim), dof_handler_(tria_) {
-  for (auto& w : walls_)
+  for (auto& w : walls_) {
     w.normal.normalize();
+    if (w.symmetry && w.friction > 0)
+      throw std::invalid_argument("a symmetry-plane wall has no friction (its coefficient is " +
+                                  std::to_string(w.friction) + ")");
+  }
 }
 
 template <int dim>
@@ -148,6 +152,15 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
   v_.assign(x_.size(), Vec<dim>::Zero());
   a_.assign(x_.size(), Vec<dim>::Zero());
   m_.assign(x_.size(), 0.0);
+  // a symmetry plane holds the nodes that lie on it from the start (to 1e-9 of the mesh's size)
+  on_wall_.assign(walls_.size() * x_.size(), 0);
+  double size = 0;
+  for (const auto& x : x_) size = std::max(size, (x - x_.front()).norm());
+  for (std::size_t iw = 0; iw < walls_.size(); ++iw)
+    if (walls_[iw].symmetry)
+      for (std::size_t k = 0; k < x_.size(); ++k)
+        if ((x_[k] - walls_[iw].point).dot(walls_[iw].normal) <= 1e-9 * size)
+          on_wall_[iw * x_.size() + k] = 1;
   node_cells_.assign(x_.size(), {});
 
   const std::size_t n = tria_.n_active_cells();
@@ -438,10 +451,16 @@ void Solid<dim>::apply_walls(double dt) {
   // and a the step's acceleration, 1/2 m (q - p) . (q + p - dt a). (A node resting on a wall, p = 0
   // and q = dt a each step, then takes nothing, as it should; 1/2 m (|q|^2 - |p|^2) would book
   // 1/2 m |dt a|^2 every step.)
-  for (const auto& w : walls_)
-    for (std::size_t k = 0; k < x_.size(); ++k) {
+  // On a symmetry plane a node that has reached it is put back on it from either side: the plane
+  // then pulls as well as pushes, and the same formula books what that does.
+  const std::size_t n = x_.size();
+  for (std::size_t iw = 0; iw < walls_.size(); ++iw)
+    for (std::size_t k = 0; k < n; ++k) {
+      const Wall<dim>& w = walls_[iw];
       const double gap = (x_[k] + dt * v_[k] - w.point).dot(w.normal);
-      if (!(gap < 0)) continue;
+      int& held = on_wall_[iw * n + k];
+      if (!(gap < 0) && !held) continue;
+      held = w.symmetry;
       const double dv_n = -gap / dt;
       const Vec<dim> q = v_[k];
       v_[k] += dv_n * w.normal;
@@ -651,7 +670,7 @@ template <int dim>
 FemSnapshot<dim> Solid<dim>::snapshot() const {
   FemSnapshot<dim> s{x_,         v_,       a_,        v_mid_, volume_, rho_, e_,     p_,
                      c_,         jac_ratio_, dt_cell_, dt_cell0_, {},    {},   {},     m_,
-                     alive_,     f_ext_,     steps_,   wall_energy_, {}};
+                     alive_,     f_ext_,     steps_,   wall_energy_, on_wall_, {}};
   for (const auto* h : qp_) {
     s.qp_s.push_back(h->s);
     s.qp_eps_p.push_back(h->eps_p);
@@ -682,6 +701,7 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   check(s.node_mass.size(), nn, "node masses");
   check(s.alive.size(), nc, "element flags");
   if (!s.f_ext.empty()) check(s.f_ext.size(), nn, "external forces");
+  check(s.on_wall.size(), on_wall_.size(), "wall-node flags");
   // the same mesh: each element on the same nodes, with the same mass (a mesh of other
   // subdivisions or size can have as many nodes and elements)
   check(s.cell_nodes.size(), nc * nodes_per_cell, "element-node entries");
@@ -732,6 +752,7 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   }
   steps_ = s.steps;
   wall_energy_ = s.wall_energy;
+  on_wall_ = s.on_wall;
 }
 
 template <int dim>

@@ -40,12 +40,16 @@ template <int dim>
 using Vec = Eigen::Matrix<double, dim, 1>;
 using materials::Mat3;
 
-/// A rigid frictionless wall: the half-space (x - point) . normal < 0 is solid.
+/// A rigid wall: the half-space (x - point) . normal < 0 is solid. A node that reaches it slides
+/// on it (frictionless, or with Coulomb friction) and may leave it again, as from an anvil; or, on
+/// a symmetry plane, it stays on it once there, free to slide, as the particles' mirrored ghost
+/// rows make every wall for particles (a particle in tension is pulled towards its image).
 template <int dim>
 struct Wall {
   Vec<dim> point;
   Vec<dim> normal;
   double friction = 0; ///< Coulomb coefficient: tangential impulse <= friction x normal impulse
+  bool symmetry = false; ///< a node on the wall stays on it (no friction then)
 };
 
 /// What the cells of one material id are made of, and how they start.
@@ -102,6 +106,7 @@ struct FemSnapshot {
   std::vector<Vec<dim>> f_ext; ///< external nodal forces (empty: none)
   long steps = 0;
   double wall_energy = 0; ///< FemTotals::walls
+  std::vector<int> on_wall; ///< per wall, per node: held on that symmetry plane (1) or not (0)
   std::vector<int> cell_nodes; ///< each element's nodes in turn: a restart's mesh must be this one
 };
 
@@ -289,6 +294,7 @@ class Solid {
   void update_acceleration(std::size_t k);
   long steps_ = 0;
   double wall_energy_ = 0; ///< FemTotals::walls, summed in apply_walls
+  std::vector<int> on_wall_; ///< per wall, per node: reached that symmetry plane, held on it
 };
 
 } // namespace fem

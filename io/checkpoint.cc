@@ -367,7 +367,7 @@ Checkpoint<dim> read_checkpoint(const std::string& path) {
 }
 
 namespace {
-constexpr const char* fem_format_name = "impact-fem-checkpoint-3";
+constexpr const char* fem_format_name = "impact-fem-checkpoint-4";
 
 /// The datasets of an FE snapshot, by name, for writing and reading alike.
 template <int dim, class Visit>
@@ -390,6 +390,7 @@ void fem_fields(fem::FemSnapshot<dim>& s, Visit&& visit) {
   visit("nodes/m", s.node_mass);
   visit("elements/alive", s.alive);
   visit("nodes/f_ext", s.f_ext);
+  visit("nodes/on_wall", s.on_wall);
   visit("elements/nodes", s.cell_nodes);
 }
 
@@ -429,7 +430,7 @@ FemCheckpoint<dim> read_fem_checkpoint(const std::string& path) {
 
 namespace {
 
-constexpr const char* hybrid_format_name = "impact-hybrid-checkpoint-4";
+constexpr const char* hybrid_format_name = "impact-hybrid-checkpoint-5";
 const std::vector<std::string> criteria{"inverted", "plastic strain", "jacobian ratio", "time step",
                                         "at start"};
 using EventRow = Eigen::Matrix<double, 17, 1>;

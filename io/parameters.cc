@@ -140,6 +140,10 @@ void declare_wall(ParameterHandler& ph) {
   ph.declare_entry("Normal", "0, 1", doubles(), "normal pointing into the material");
   ph.declare_entry("Friction coefficient", "0", Patterns::Double(0, 10),
                    "Coulomb friction on the wall, for FE nodes (Method = fem); 0: frictionless");
+  ph.declare_entry("Symmetry plane", "false", Patterns::Bool(),
+                   "for FE nodes (Method = fem, hybrid): true, a node that reaches the wall stays on "
+                   "it, free to slide, as on a plane of mirror symmetry (what the particles' mirrored "
+                   "ghost rows make of every wall); false, it may leave it again (a rigid anvil)");
 }
 
 struct Counts {
@@ -555,6 +559,15 @@ public:
       throw ParameterError(file_ + ": " + sec +
                            "/Friction coefficient acts on FE nodes only (Method = fem); particle walls are "
                            "frictionless");
+    w.symmetry = ph_.get_bool("Symmetry plane");
+    if (w.symmetry && method_ != problems::Method::fem && method_ != problems::Method::hybrid)
+      throw ParameterError(file_ + ": " + sec +
+                           "/Symmetry plane acts on FE nodes only (Method = fem or hybrid); particle "
+                           "walls are mirrored ghost rows, a symmetry plane already");
+    if (w.symmetry && w.friction > 0)
+      throw ParameterError(file_ + ": " + sec +
+                           "/Friction coefficient: a symmetry plane has no friction (Symmetry plane = "
+                           "true)");
     ph_.leave_subsection();
     return w;
   }

@@ -56,6 +56,7 @@ struct WallSpec {
   std::vector<double> point;
   std::vector<double> normal;
   double friction = 0; ///< Coulomb coefficient on meshed bodies (particles: frictionless ghosts)
+  bool symmetry = false; ///< FE nodes that reach the wall stay on it (particles: always so)
 };
 
 struct Scene {

@@ -22,6 +22,9 @@ check unknown_override 2 "Smoothing factr" "$impact" run "$scene" --set "SPH/Smo
 check too_many_particles 2 "Maximum particles" "$impact" run "$scene" --set "Body 1/Particles=100000, 100000" -q
 check bad_threads 2 "threads" "$impact" run "$scene" --threads 0 -q
 check particle_friction 2 "Wall 1/Friction coefficient" "$impact" run "$scene" -q --set "Wall 1/Friction coefficient=0.1"
+check particle_symmetry_plane 2 "Wall 1/Symmetry plane" "$impact" run "$scene" -q --set "Wall 1/Symmetry plane=true"
+check symmetry_plane_friction 2 "no friction" "$impact" run "$src/problems/taylor_plate/fem.prm" -q \
+  --set "Wall 1/Friction coefficient=0.1"
 check empty_blast 2 "Body 1/Blast radius" "$impact" run "$src/problems/verification/sedov2d_sph.prm" -q \
   --output "$work/empty_blast" --set "Body 1/Blast radius=0.001"
 # a time step below its floor stops the run with exit 3, naming the particle, after the last frame

@@ -377,3 +377,50 @@ TEST(FemSolid, WallFrictionTakesCoulombsShareOfTheNormalImpulse) {
       EXPECT_NEAR(-dp[0] / (mu * dp[1]), 1.0, 1e-9);
   }
 }
+
+TEST(FemSolid, SymmetryPlaneHoldsTheNodesThatReachItAndAnAnvilLetsThemGo) {
+  // an elastic block (1 cm, c_L ~ 5.9 km/s) sliding at 50 m/s along a wall at y = 0 onto which it
+  // moves at 10 m/s, run to 6 us (3.5 crossings of its height). On an anvil it rebounds: its
+  // bottom leaves the wall and its momentum turns upwards. On a symmetry plane its bottom nodes
+  // stay on the wall (the plane pulls them back in the tension that follows the release) and
+  // slide freely: the tangential momentum stays.
+  for (const bool symmetry : {false, true}) {
+    fem::Wall<2> wall{fem::Vec<2>(0, 0), fem::Vec<2>(0, 1), 0.0, symmetry};
+    fem::Solid<2> solid({elastic(7850, 4600, 80e9)}, {}, {wall});
+    dealii::GridGenerator::subdivided_hyper_rectangle(solid.triangulation(), {4, 4}, dealii::Point<2>(0, 0),
+                                                      dealii::Point<2>(0.01, 0.01));
+    solid.setup({{0, fem::Vec<2>(50, -10), 0.0}});
+    solid.initialise();
+    auto momentum = [&] {
+      fem::Vec<2> p = fem::Vec<2>::Zero();
+      for (std::size_t k = 0; k < solid.n_nodes(); ++k) p += solid.nodal_masses()[k] * solid.velocities()[k];
+      return p;
+    };
+    std::vector<std::size_t> bottom;
+    for (std::size_t k = 0; k < solid.n_nodes(); ++k)
+      if (solid.positions()[k][1] == 0) bottom.push_back(k);
+    ASSERT_EQ(bottom.size(), 5u);
+    const fem::Vec<2> p0 = momentum();
+    double t = 0, highest = 0, pulled = 0;
+    while (t < 6e-6) {
+      const double dt = solid.stable_time_step().dt;
+      solid.advance(dt);
+      t += dt;
+      for (const std::size_t k : bottom) {
+        highest = std::max(highest, solid.positions()[k][1]);
+        pulled = std::max(pulled, -solid.accelerations()[k][1]); // the wall's pull shows as a < 0
+      }
+    }
+    const fem::Vec<2> p = momentum();
+    std::printf("%s: highest bottom node %.3e m, y-momentum %.3f of the initial, x %.15f\n",
+                symmetry ? "symmetry plane" : "anvil", highest, p[1] / p0[1], p[0] / p0[0]);
+    EXPECT_NEAR(p[0], p0[0], 1e-12 * std::abs(p0[0])); // frictionless either way
+    if (symmetry) {
+      EXPECT_LT(highest, 1e-15);
+      EXPECT_GT(pulled, 0.0);
+    } else {
+      EXPECT_GT(highest, 1e-6);          // it left the wall
+      EXPECT_LT(p[1] / p0[1], -0.5);     // and flies off upwards
+    }
+  }
+}

@@ -160,9 +160,9 @@ TEST(FemScenes, RestartContinuesBitwise) {
 }
 
 // The 2D plane-strain element against the 3D one: the plate one hexahedron thick between two
-// frictionless walls normal to z is in plane strain (problems/taylor_plate/fem_3d_slab.prm, coarse,
-// to 20 us). Measured: heights 0.07 % apart, widths 0.95 % (the 3D plate's z walls are one-sided);
-// with its z faces free the width is 28 % smaller.
+// frictionless symmetry planes normal to z is in plane strain (problems/taylor_plate/fem_3d_slab.prm,
+// coarse, to 20 us). Measured: heights 0.009 % apart, widths 0.022 % (with one-sided z walls, from
+// which its nodes could lift, 0.07 % and 0.95 %; with its z faces free the width is 28 % smaller).
 TEST(FemScenes, PlaneStrainSlabIn3DRunsLikeThe2DPlate) {
   const std::string src = std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_plate/";
   auto run = [](const std::string& file, const std::string& out, const std::vector<std::string>& set) {
@@ -187,9 +187,11 @@ TEST(FemScenes, PlaneStrainSlabIn3DRunsLikeThe2DPlate) {
   };
   const double h2 = get(plate, "final_height_m"), h3 = get(slab, "final_height_m");
   const double w2 = get(plate, "final_width_m"), w3 = get(slab, "final_width_m");
+  std::printf("2D plate %.5f x %.5f cm, 3D slab %.5f x %.5f cm\n", 100 * h2, 100 * w2, 100 * h3,
+              100 * w3);
   EXPECT_LT(h2, 0.02546 - 1e-3); // it deformed
   EXPECT_LT(w2, 0.0076 * 2.5);
   EXPECT_GT(w2, 0.0076 * 1.5);
-  EXPECT_NEAR(h3, h2, 2e-3 * h2);
-  EXPECT_NEAR(w3, w2, 1.5e-2 * w2);
+  EXPECT_NEAR(h3, h2, 5e-4 * h2);
+  EXPECT_NEAR(w3, w2, 1e-3 * w2);
 }

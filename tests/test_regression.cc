@@ -62,13 +62,14 @@ TEST(TaylorPlate, AsphShapeWithinTheSpreadOfTable1) {
   expect_taylor_plate(s, 0.0185, 1e-3);
 }
 
-TEST(TaylorPlate, FemShapeBesideTheParticleRows) {
-  // Table 1's spread as for SPH. The issue asks width <= 1.85 cm (EPIC-2's 1.70): not met; ours is
-  // 1.905 cm, CFL-converged and within 1.2 % of our SPH (README). Energy, with what the walls
-  // took on the books: measured 3.4e-4.
+TEST(TaylorPlate, FemShapeWithinTheIssueBounds) {
+  // the issue's bounds [2.00, 2.25] x [1.45, 1.85] cm (EPIC-2 2.11 x 1.70), with the wall a
+  // symmetry plane as the particle rows' ghost rows make it: measured 2.074 x 1.779 cm (as an
+  // anvil the plate lifts off and its edges flare to 1.905 cm; README). Energy, with what the
+  // walls took on the books: measured 2.9e-4.
   const auto s = summary("taylor_plate_fem");
   EXPECT_EQ(s["run"]["elements"].get<int>(), 1340);
-  expect_taylor_plate(s, 0.0200, 1e-3);
+  expect_taylor_plate(s, 0.0185, 1e-3);
   expect_wall_took_the_bottom_row(s);
 }
 
