@@ -41,8 +41,8 @@ static void expect_taylor_plate(const nlohmann::json& s, double width_max, doubl
 }
 
 /// A meshed plate's bottom node row (1/134 of the mass, at 200 m/s) stops at the wall
-/// inelastically: the walls take at least its share of the kinetic energy (measured: 8.8e-3 FE,
-/// 8.7e-3 hybrid).
+/// inelastically: the walls take at least its share of the kinetic energy, 7.46e-3 (measured on
+/// the symmetry plane: 7.49e-3 FE, 7.47e-3 hybrid).
 static void expect_wall_took_the_bottom_row(const nlohmann::json& s) {
   const double walls = s["conservation"]["walls_energy_rel"].get<double>();
   EXPECT_GT(walls, 1.0 / 134);
@@ -75,8 +75,8 @@ TEST(TaylorPlate, FemShapeWithinTheIssueBounds) {
 
 TEST(TaylorPlate, HybridShapeWithinTheIssueBounds) {
   // the FE plate converting into ASPH particles near the impact face: the issue's bounds
-  // [2.00, 2.25] x [1.45, 1.85] cm (EPIC-2 2.11 x 1.70). Energy, the walls' share on the books:
-  // measured 4.6e-5, asserted 2e-4 (with the mesh nodes' G in the particles' G field it was
+  // [2.00, 2.25] x [1.45, 1.85] cm (EPIC-2 2.11 x 1.70); measured 2.091 x 1.728 cm. Energy, the
+  // walls' share on the books: measured 8.0e-5, asserted 2e-4 (with the mesh nodes' G in the particles' G field it was
   // 6.8e-4, README); mass to the round-off of the conversions.
   const auto s = summary("taylor_plate_hybrid");
   expect_taylor_plate(s, 0.0185, 2e-4, 1e-12);
