@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <random>
 
 namespace {
@@ -347,29 +348,41 @@ TEST(FemSolid, CopperPistonElasticPrecursorAndHel) {
   EXPECT_NEAR(hel, hel_expected, 0.03 * hel_expected);
 }
 
+namespace {
+/// A 1 cm elastic block of 4 x 4 elements on a wall at y = 0 (its bottom row on it), sliding at
+/// 50 m/s along it and moving onto it at 10 m/s.
+std::unique_ptr<fem::Solid<2>> sliding_block(const fem::Wall<2>& wall) {
+  auto solid = std::make_unique<fem::Solid<2>>(std::vector<materials::Material>{elastic(7850, 4600, 80e9)},
+                                               fem::FemOptions{}, std::vector<fem::Wall<2>>{wall});
+  dealii::GridGenerator::subdivided_hyper_rectangle(solid->triangulation(), {4, 4}, dealii::Point<2>(0, 0),
+                                                    dealii::Point<2>(0.01, 0.01));
+  solid->setup({{0, fem::Vec<2>(50, -10), 0.0}});
+  solid->initialise();
+  return solid;
+}
+
+fem::Vec<2> momentum(const fem::Solid<2>& solid) {
+  fem::Vec<2> p = fem::Vec<2>::Zero();
+  for (std::size_t k = 0; k < solid.n_nodes(); ++k) p += solid.nodal_masses()[k] * solid.velocities()[k];
+  return p;
+}
+} // namespace
+
 TEST(FemSolid, WallFrictionTakesCoulombsShareOfTheNormalImpulse) {
   // an elastic block sliding at 50 m/s along a wall (y = 0) onto which it moves at 10 m/s: while
   // its nodes slide, the wall's tangential impulse is friction x its normal impulse (Coulomb), so
   // the block's momentum changes in that ratio; frictionless, its tangential momentum stays.
   for (const double mu : {0.0, 0.2}) {
-    fem::Solid<2> solid({elastic(7850, 4600, 80e9)}, {}, {{fem::Vec<2>(0, 0), fem::Vec<2>(0, 1), mu}});
-    dealii::GridGenerator::subdivided_hyper_rectangle(solid.triangulation(), {4, 4}, dealii::Point<2>(0, 0),
-                                                      dealii::Point<2>(0.01, 0.01));
-    solid.setup({{0, fem::Vec<2>(50, -10), 0.0}});
-    solid.initialise();
-    auto momentum = [&] {
-      fem::Vec<2> p = fem::Vec<2>::Zero();
-      for (std::size_t k = 0; k < solid.n_nodes(); ++k) p += solid.nodal_masses()[k] * solid.velocities()[k];
-      return p;
-    };
-    const fem::Vec<2> p0 = momentum();
+    const auto block = sliding_block({fem::Vec<2>(0, 0), fem::Vec<2>(0, 1), mu});
+    fem::Solid<2>& solid = *block;
+    const fem::Vec<2> p0 = momentum(solid);
     double t = 0;
     while (t < 2e-6) {
       const double dt = solid.stable_time_step().dt;
       solid.advance(dt);
       t += dt;
     }
-    const fem::Vec<2> dp = momentum() - p0;
+    const fem::Vec<2> dp = momentum(solid) - p0;
     ASSERT_GT(dp[1], 0.1 * std::abs(p0[1])); // the wall has pushed back
     if (mu == 0)
       EXPECT_NEAR(dp[0], 0.0, 1e-12 * std::abs(p0[0]));
@@ -385,22 +398,13 @@ TEST(FemSolid, SymmetryPlaneHoldsTheNodesThatReachItAndAnAnvilLetsThemGo) {
   // stay on the wall (the plane pulls them back in the tension that follows the release) and
   // slide freely: the tangential momentum stays.
   for (const bool symmetry : {false, true}) {
-    fem::Wall<2> wall{fem::Vec<2>(0, 0), fem::Vec<2>(0, 1), 0.0, symmetry};
-    fem::Solid<2> solid({elastic(7850, 4600, 80e9)}, {}, {wall});
-    dealii::GridGenerator::subdivided_hyper_rectangle(solid.triangulation(), {4, 4}, dealii::Point<2>(0, 0),
-                                                      dealii::Point<2>(0.01, 0.01));
-    solid.setup({{0, fem::Vec<2>(50, -10), 0.0}});
-    solid.initialise();
-    auto momentum = [&] {
-      fem::Vec<2> p = fem::Vec<2>::Zero();
-      for (std::size_t k = 0; k < solid.n_nodes(); ++k) p += solid.nodal_masses()[k] * solid.velocities()[k];
-      return p;
-    };
+    const auto block = sliding_block({fem::Vec<2>(0, 0), fem::Vec<2>(0, 1), 0.0, symmetry});
+    fem::Solid<2>& solid = *block;
     std::vector<std::size_t> bottom;
     for (std::size_t k = 0; k < solid.n_nodes(); ++k)
       if (solid.positions()[k][1] == 0) bottom.push_back(k);
     ASSERT_EQ(bottom.size(), 5u);
-    const fem::Vec<2> p0 = momentum();
+    const fem::Vec<2> p0 = momentum(solid);
     double t = 0, highest = 0, pulled = 0;
     while (t < 6e-6) {
       const double dt = solid.stable_time_step().dt;
@@ -411,7 +415,7 @@ TEST(FemSolid, SymmetryPlaneHoldsTheNodesThatReachItAndAnAnvilLetsThemGo) {
         pulled = std::max(pulled, -solid.accelerations()[k][1]); // the wall's pull shows as a < 0
       }
     }
-    const fem::Vec<2> p = momentum();
+    const fem::Vec<2> p = momentum(solid);
     std::printf("%s: highest bottom node %.3e m, y-momentum %.3f of the initial, x %.15f\n",
                 symmetry ? "symmetry plane" : "anvil", highest, p[1] / p0[1], p[0] / p0[0]);
     EXPECT_NEAR(p[0], p0[0], 1e-12 * std::abs(p0[0])); // frictionless either way
