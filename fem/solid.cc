@@ -454,9 +454,9 @@ void Solid<dim>::apply_walls(double dt) {
   // On a symmetry plane a node that has reached it is put back on it from either side: the plane
   // then pulls as well as pushes, and the same formula books what that does.
   const std::size_t n = x_.size();
-  for (std::size_t iw = 0; iw < walls_.size(); ++iw)
+  for (std::size_t iw = 0; iw < walls_.size(); ++iw) {
+    const Wall<dim>& w = walls_[iw];
     for (std::size_t k = 0; k < n; ++k) {
-      const Wall<dim>& w = walls_[iw];
       const double gap = (x_[k] + dt * v_[k] - w.point).dot(w.normal);
       int& held = on_wall_[iw * n + k];
       if (!(gap < 0) && !held) continue;
@@ -471,6 +471,7 @@ void Solid<dim>::apply_walls(double dt) {
       }
       wall_energy_ += 0.5 * m_[k] * (q - v_[k]).dot(q + v_[k] - dt * a_[k]);
     }
+  }
 }
 
 template <int dim>

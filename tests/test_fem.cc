@@ -412,12 +412,14 @@ TEST(FemSolid, SymmetryPlaneHoldsTheNodesThatReachItAndAnAnvilLetsThemGo) {
       t += dt;
       for (const std::size_t k : bottom) {
         highest = std::max(highest, solid.positions()[k][1]);
-        pulled = std::max(pulled, -solid.accelerations()[k][1]); // the wall's pull shows as a < 0
+        // the block pulling its bottom node off the wall (a > 0): the plane holds it there
+        pulled = std::max(pulled, solid.accelerations()[k][1]);
       }
     }
     const fem::Vec<2> p = momentum(solid);
-    std::printf("%s: highest bottom node %.3e m, y-momentum %.3f of the initial, x %.15f\n",
-                symmetry ? "symmetry plane" : "anvil", highest, p[1] / p0[1], p[0] / p0[0]);
+    std::printf("%s: highest bottom node %.3e m, largest pull off the wall %.3e m/s^2, y-momentum "
+                "%.3f of the initial, x %.15f\n",
+                symmetry ? "symmetry plane" : "anvil", highest, pulled, p[1] / p0[1], p[0] / p0[0]);
     EXPECT_NEAR(p[0], p0[0], 1e-12 * std::abs(p0[0])); // frictionless either way
     if (symmetry) {
       EXPECT_LT(highest, 1e-15);
