@@ -471,7 +471,7 @@ void ParticleSystem<dim>::interface_reactions() {
   const bool art = opt_.artificial_stress > 0;
   for (const auto& [i, e] : iface_entries_) {
     const PairTerms& t = pair_[e];
-    if (!t.inside) continue;
+    if (t.grad.isZero(0.0)) continue; // outside both supports (or at the same point): no force
     const std::size_t j = std::size_t(search_.neighbours(i)[e - list_offset_[i]]);
     const double mm = p_.m[i] * p_.m[j];
     const Vec<dim> sig_j_grad = sig_[j] * t.grad;
@@ -480,7 +480,7 @@ void ParticleSystem<dim>::interface_reactions() {
     const Vec<dim> vij = p_.v[i] - p_.v[j];
     double power = mm * (-vij.dot(sig_j_grad) + 0.5 * t.pi * vij.dot(t.grad));
     if (art) {
-      const Vec<dim> a_grad = t.fn * ((art_[i] + art_[j]) * t.grad);
+      const Vec<dim> a_grad = pair_fn_[e] * ((art_[i] + art_[j]) * t.grad);
       f += mm * a_grad;
       power -= 0.5 * mm * vij.dot(a_grad);
     }
@@ -587,10 +587,13 @@ void ParticleSystem<dim>::pair_terms(const Smoothing& smoothing) {
   constexpr bool tensor = std::is_same_v<Smoothing, TensorSmoothing<dim>>;
   const bool need_w = artificial_stress || (tensor && smooth_due_);
   const long n = long(p_.n_real);
+  if (need_w) pair_w_.resize(pair_.size());
+  if (artificial_stress) pair_fn_.resize(pair_.size());
+  std::size_t pairs = 0;
   // Each unordered pair is evaluated by its lower index (a ghost only by its real partner) and
   // written to both entries; every entry has one writer. The terms are exactly symmetric (or
   // antisymmetric) in i, j, so the sums below do not depend on which side evaluated them.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (long i = 0; i < n; ++i) {
     const auto& list = search_.neighbours(std::size_t(i));
     const Vec<dim> xi = p_.x[i], vi = p_.v[i];
@@ -600,34 +603,41 @@ void ParticleSystem<dim>::pair_terms(const Smoothing& smoothing) {
       const int j = list[k];
       const std::size_t e = list_offset_[i] + k;
       const long back = mirror_[e];
-      PairTerms t{Vec<dim>::Zero(), 0.0, 0.0, 0.0, 0.0, false};
+      PairTerms t{Vec<dim>::Zero(), 0.0, 0.0};
+      double w = 0, fn = 0;
       const Vec<dim> xij = xi - p_.x[j];
       const double r2 = xij.squaredNorm();
       double hij = 0;
       // Monaghan (1992) viscosity, active in approach only: the pair's h only then
       const double v_dot_x = (vi - p_.v[j]).dot(xij);
-      t.inside =
-          smoothing.pair(int(i), j, xij, r2, t.grad, hij, need_w ? &t.w : nullptr, v_dot_x < 0);
-      if (t.inside) {
+      if (smoothing.pair(int(i), j, xij, r2, t.grad, hij, need_w ? &w : nullptr, v_dot_x < 0)) {
+        pairs += back >= 0 ? 2 : 1;
         if (v_dot_x < 0) {
-          const double mu = hij * v_dot_x / (r2 + opt_.eta2 * hij * hij);
+          // mu = a / b, pi = (-alpha c mu + beta mu^2) / rho: over one division
+          const double a = hij * v_dot_x, b = r2 + opt_.eta2 * hij * hij;
           const double c_bar = 0.5 * (ci + p_.c[j]);
           const double rho_bar = 0.5 * (rhoi + p_.rho[j]);
-          t.pi = (-opt_.alpha * c_bar * mu + opt_.beta * mu * mu) / rho_bar;
-          t.mu = -mu;
+          const double inv = 1.0 / (b * b * rho_bar);
+          t.pi = a * (opt_.beta * a - opt_.alpha * c_bar * b) * inv;
+          t.mu = -a * b * rho_bar * inv;
         }
         if constexpr (artificial_stress) {
-          const double f = t.w / smoothing.at_spacing(int(i), j, opt_.h_over_dx);
-          t.fn = opt_.artificial_stress_n == 4.0 ? (f * f) * (f * f) : std::pow(f, opt_.artificial_stress_n);
+          const double f = w / smoothing.at_spacing(int(i), j, opt_.h_over_dx);
+          fn = opt_.artificial_stress_n == 4.0 ? (f * f) * (f * f) : std::pow(f, opt_.artificial_stress_n);
         }
       }
       pair_[e] = t;
+      if (need_w) pair_w_[e] = w;
+      if constexpr (artificial_stress) pair_fn_[e] = fn;
       if (back >= 0) {
         t.grad = -t.grad;
         pair_[std::size_t(back)] = t;
+        if (need_w) pair_w_[std::size_t(back)] = w;
+        if constexpr (artificial_stress) pair_fn_[std::size_t(back)] = fn;
       }
     }
   }
+  pair_interactions_ = pairs;
 }
 
 template <int dim>
@@ -638,8 +648,7 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
   const auto& sig = sig_;
   // the interface points' isotropic G (their h from the nodes' spacing) is not part of the field
   [[maybe_unused]] const std::size_t iface_first = interface_begin();
-  std::size_t pairs = 0;
-#pragma omp parallel for schedule(static) reduction(+ : pairs)
+#pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
     const Vec<dim> vi = p_.v[i];
     const double rhoi = p_.rho[i];
@@ -659,17 +668,17 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
       }
     const auto& list = search_.neighbours(std::size_t(i));
     const PairTerms* terms = pair_.data() + list_offset_[i];
+    // (an entry outside both supports has all its terms zero: it adds nothing, with no branch)
     for (std::size_t k = 0; k < list.size(); ++k) {
       const PairTerms& t = terms[k];
-      if (!t.inside) continue;
       const int j = list[k];
       const Vec<dim>& gradW = t.grad;
       if constexpr (tensor)
         if (smooth_due_ && std::size_t(j) < iface_first) {
-          g_sum += (vol_[j] * t.w) * G_[j];
-          w_sum += vol_[j] * t.w;
+          const double vw = vol_[j] * pair_w_[list_offset_[i] + k];
+          g_sum += vw * G_[j];
+          w_sum += vw;
         }
-      ++pairs;
       const Vec<dim> vij = vi - p_.v[j];
       const double mj = p_.m[j];
       const double v_dot_grad = vij.dot(gradW);
@@ -682,7 +691,7 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
       de += -mj * vij.dot(sig_i_grad) + 0.5 * mj * t.pi * v_dot_grad;
       if constexpr (artificial_stress) {
         // symmetric in i, j like the viscosity: momentum exact, its work paired in the energy
-        const Vec<dim> a_grad = t.fn * ((art_[i] + art_[j]) * gradW);
+        const Vec<dim> a_grad = pair_fn_[list_offset_[i] + k] * ((art_[i] + art_[j]) * gradW);
         dv += mj * a_grad;
         de -= 0.5 * mj * vij.dot(a_grad);
       }
@@ -706,7 +715,6 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
       r_.dh[i] = opt_.variable_h ? -p_.h[i] / (dim * rhoi) * drho : 0.0;
     }
   }
-  pair_interactions_ = pairs;
 }
 
 template <int dim>

@@ -261,10 +261,11 @@ private:
   std::vector<MatD<dim>> art_; ///< artificial stress of every particle (when on)
   /// What a pair shares, stored per list entry (i -> j): grad_i W_ij, W_ij, Monaghan's Pi_ij and
   /// -mu_ij (0 when receding), and the artificial-stress factor (W_ij / W(dx))^n.
+  /// A pair's kernel gradient, viscosity and its mu; all zero outside both supports, where they
+  /// add nothing to the sums (kept small: the pair loop streams them from memory).
   struct PairTerms {
     Vec<dim> grad;
-    double w, pi, mu, fn;
-    bool inside; ///< inside the kernel support
+    double pi, mu;
   };
   std::vector<std::size_t> list_offset_; ///< first entry of particle i's list (real particles, + end)
   std::vector<long> mirror_;             ///< entry of j -> i for entry i -> j (-1: j is a ghost)
@@ -274,6 +275,8 @@ private:
   std::vector<std::uint32_t> owned_;
   std::vector<std::size_t> owned_offset_;
   std::vector<PairTerms> pair_;
+  std::vector<double> pair_w_;  ///< the pair's kernel value (G smoothing, artificial stress)
+  std::vector<double> pair_fn_; ///< the artificial stress's factor (W / W(dx))^n
   long steps_ = 0;
   long list_builds_ = 0;
   bool smooth_due_ = false;           ///< ASPH: this step smooths the G field
