@@ -105,6 +105,7 @@ ParticleSystem<dim>::ParticleSystem(std::vector<materials::Material> materials,
   } else {
     p_.H.clear();
   }
+  set_h_range(0);
 }
 
 template <int dim>
@@ -125,6 +126,7 @@ void ParticleSystem<dim>::add_particles(const Particles<dim>& more) {
   }
   p_.n_real = n0 + k;
   r_.resize(p_.n_real);
+  set_h_range(n0);
   if (opt_.asph) {
     r_.resize_tensor(p_.n_real);
     h_lo_.resize(p_.n_real);
@@ -143,21 +145,30 @@ inline void ParticleSystem<dim>::limit_tensor(std::size_t i) {
 }
 
 template <int dim>
+void ParticleSystem<dim>::set_h_range(std::size_t first) {
+  h_range_.resize(p_.n_real);
+  for (std::size_t i = first; i < p_.n_real; ++i) {
+    // the limits of H's eigenvalues, in units of the h of the particle's mass at its material's
+    // reference density, with the lattice's h / dx
+    const double volume = p_.m[i] / materials_[p_.material[i]].density;
+    double spacing = volume;
+    if constexpr (dim == 2) spacing = std::sqrt(volume);
+    if constexpr (dim == 3) spacing = std::cbrt(volume);
+    const double h0 = opt_.h_over_dx * spacing;
+    h_range_[i] = {opt_.limits.min_factor * h0, opt_.limits.max_factor * h0};
+  }
+}
+
+template <int dim>
 void ParticleSystem<dim>::bound_scalar_h(std::size_t i) {
   if (opt_.asph || !opt_.variable_h) return;
-  // the limits of H's eigenvalues, in units of the h of the particle's mass at its material's
-  // reference density, with the lattice's h / dx
-  const double volume = p_.m[i] / materials_[p_.material[i]].density;
-  double spacing = volume;
-  if constexpr (dim == 2) spacing = std::sqrt(volume);
-  if constexpr (dim == 3) spacing = std::cbrt(volume);
-  const double h0 = opt_.h_over_dx * spacing;
-  p_.h[i] = std::max(p_.h[i], opt_.limits.min_factor * h0);
-  if (p_.h[i] < opt_.limits.max_factor * h0) return;
+  const auto [lo, hi] = h_range_[i];
+  p_.h[i] = std::max(p_.h[i], lo);
+  if (p_.h[i] < hi) return;
   // held at its largest h, the continuity density would fall on while the neighbours leave
   // (to zero in finite time): it stops at the particle's own kernel share m W(0, h), all that a
   // summation density would give it with no neighbours left
-  p_.h[i] = opt_.limits.max_factor * h0;
+  p_.h[i] = hi;
   if (!opt_.summation_density)
     p_.rho[i] = std::max(p_.rho[i], p_.m[i] * CubicSpline<dim>::norm(p_.h[i]) * CubicSpline<dim>::f(0));
 }
@@ -949,6 +960,7 @@ void ParticleSystem<dim>::restore(const Snapshot<dim>& s, bool any_count) {
   }
   p_ = s.particles;
   r_ = s.rates;
+  set_h_range(0);
   steps_ = s.steps;
   x_at_build_ = s.x_at_build;
   list_radius_ = s.list_radius;

@@ -227,6 +227,9 @@ private:
   /// Scalar variable h of real particle i within the limits of H's eigenvalues (opt_.limits, in
   /// units of h_over_dx (m / rho0)^(1/dim)); at the largest, a continuity density floor.
   void bound_scalar_h(std::size_t i);
+  /// The bounds bound_scalar_h holds h in, for the real particles from `first` on (they follow
+  /// from the mass and the material alone: set when particles are made or restored).
+  void set_h_range(std::size_t first);
   /// Particle i's kernel reaches support x this (ASPH: the largest axis of H).
   double reach_length(std::size_t i) const;
   /// Radial return of particle i's s; with `record`, the plastic strain and heating are kept.
@@ -286,6 +289,7 @@ private:
   std::vector<double> det_g_;     ///< ASPH: |det G|
   std::vector<MatD<dim>> G2_;     ///< ASPH: G G
   std::vector<double> h_lo_, h_hi_; ///< ASPH: smallest and largest eigenvalue of H (real)
+  std::vector<std::array<double, 2>> h_range_; ///< SPH, variable h: the bounds of h (real)
   std::vector<MatD<dim>> H_half_;
   // ASPH lists keep the pairs inside either particle's ellipse |G x| < support (1 + skin), with G
   // as it was at the build; they stay valid while H's change since then cannot have closed the skin.
