@@ -6,6 +6,7 @@
 #include "problems/builders.h"
 #include "sph/particle_system.h"
 #include "sph/smoothing.h"
+#include "armco_iron.h"
 #include "two_blocks.h"
 
 #include <gtest/gtest.h>
@@ -174,6 +175,61 @@ TEST(AsphEvolution, LatticeUnderUniformCompressionFollowsTheCompressionRatio) {
     EXPECT_LT(std::abs(H(0, 1)), 1e-3 * 1.2 * dx) << "axes stay aligned, particle " << i;
   }
   EXPECT_GT(checked, 100);
+}
+
+TEST(AsphEvolution, FollowsTheLatticeAtTheFootOfATaylorPlate) {
+  // The Taylor plate of problems/taylor_plate/asph.prm (67 x 20 Armco iron particles, 200 m/s onto
+  // a ghost wall) to 20 us with no G smoothing: H is evolved from the particles' own velocity
+  // gradient alone. At the foot the first row spreads to ~2x its spacing across and closes to
+  // ~0.5x its gap to the second row; H's axes there must follow both, as h = 1.2 x the spacing.
+  problems::Scene sc;
+  sc.dim = 2;
+  sc.smoothing_factor = 1.2;
+  sc.sph.alpha = sc.sph.beta = 1;
+  sc.sph.asph = true;
+  sc.sph.g_smoothing_interval = 0;
+  sc.materials = {test_scenes::armco_iron()};
+  const double dx = 0.00038;
+  problems::BodySpec b;
+  b.lower_corner = {-0.0038, 0};
+  b.size = {0.0076, 0.02546};
+  b.counts = {20, 67};
+  b.velocity = {0, -200};
+  sc.bodies = {b};
+  sc.walls = {problems::WallSpec{{0, 0}, {0, 1}}};
+  sph::ParticleSystem<2> sys(sc.materials, sc.sph, problems::build_walls<2>(sc),
+                             problems::build_particles<2>(sc));
+  const auto& p = sys.particles();
+  constexpr int row = 20;
+  for (int i = 0; i < 2 * row; ++i) // the block is built row by row from the wall
+    ASSERT_NEAR(p.x[std::size_t(i)][1], (i < row ? 0.5 : 1.5) * dx, 1e-12) << "particle " << i;
+  sys.initialise();
+  for (double t = 0; t < 2e-5;) {
+    const double dt = std::min(sys.stable_time_step().dt, 2e-5 - t);
+    sys.advance(dt);
+    t += dt;
+  }
+  // the rows' central halves: their gap and the first row's spacing across
+  double y0 = 0, y1 = 0, lo = 0, hi = 0, x_min = 1, x_max = -1;
+  for (int i = 0; i < row; ++i) {
+    x_min = std::min(x_min, p.x[std::size_t(i)][0]);
+    x_max = std::max(x_max, p.x[std::size_t(i)][0]);
+  }
+  constexpr int first = row / 4, last = row - row / 4;
+  for (int i = first; i < last; ++i) {
+    y0 += p.x[std::size_t(i)][1] / (last - first);
+    y1 += p.x[std::size_t(row + i)][1] / (last - first);
+    const auto [l, h] = sph::eigenvalue_range<2>(p.H[std::size_t(i)]);
+    lo += l / (last - first);
+    hi += h / (last - first);
+  }
+  const double gap = y1 - y0, across = (x_max - x_min) / (row - 1);
+  std::printf("gap %.3f dx, across %.3f dx; H axes %.3f, %.3f x 1.2 dx\n", gap / dx, across / dx,
+              lo / (1.2 * dx), hi / (1.2 * dx));
+  ASSERT_LT(gap, 0.6 * dx) << "the foot is compressed along the impact";
+  ASSERT_GT(across, 1.8 * dx) << "and spread across it";
+  EXPECT_NEAR(lo / (1.2 * gap), 1.0, 0.1);
+  EXPECT_NEAR(hi / (1.2 * across), 1.0, 0.1);
 }
 
 TEST(AsphConservation, MomentumToRoundOffInACollision) {
