@@ -136,15 +136,22 @@ TEST(AsphEvolution, RigidRotationTurnsAxesAndKeepsEigenvalues) {
   EXPECT_NEAR(es.eigenvalues()[1], 0.5, 1e-10);
 }
 
-TEST(AsphEvolution, LatticeUnderUniformCompressionFollowsTheCompressionRatio) {
-  // A 30 x 30 lattice with no forces at all (zero pressure, no strength, no viscosity) moving
-  // ballistically with v = (-a x, 0): x(t) = x0 (1 - a t), a uniform compression along x.
+/// A 2D ASPH scene with h = 1.2 dx, Monaghan viscosity alpha = beta = `viscosity`, and H evolved
+/// by the flow alone (no G smoothing); the caller adds materials, bodies and walls.
+static problems::Scene asph_2d_unsmoothed(double viscosity) {
   problems::Scene sc;
   sc.dim = 2;
   sc.smoothing_factor = 1.2;
-  sc.sph.alpha = sc.sph.beta = 0;
+  sc.sph.alpha = sc.sph.beta = viscosity;
   sc.sph.asph = true;
   sc.sph.g_smoothing_interval = 0;
+  return sc;
+}
+
+TEST(AsphEvolution, LatticeUnderUniformCompressionFollowsTheCompressionRatio) {
+  // A 30 x 30 lattice with no forces at all (zero pressure, no strength, no viscosity) moving
+  // ballistically with v = (-a x, 0): x(t) = x0 (1 - a t), a uniform compression along x.
+  problems::Scene sc = asph_2d_unsmoothed(0);
   materials::Material m;
   m.density = 1000;
   m.eos = std::make_shared<materials::LinearEos>(1000, 0.0);
@@ -182,12 +189,7 @@ TEST(AsphEvolution, FollowsTheLatticeAtTheFootOfATaylorPlate) {
   // a ghost wall) to 20 us with no G smoothing: H is evolved from the particles' own velocity
   // gradient alone. At the foot the first row spreads to ~2x its spacing across and closes to
   // ~0.5x its gap to the second row; H's axes there must follow both, as h = 1.2 x the spacing.
-  problems::Scene sc;
-  sc.dim = 2;
-  sc.smoothing_factor = 1.2;
-  sc.sph.alpha = sc.sph.beta = 1;
-  sc.sph.asph = true;
-  sc.sph.g_smoothing_interval = 0;
+  problems::Scene sc = asph_2d_unsmoothed(1);
   sc.materials = {test_scenes::armco_iron()};
   const double dx = 0.00038;
   problems::BodySpec b;
