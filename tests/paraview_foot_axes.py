@@ -4,7 +4,7 @@ of a block on a wall (particles numbered row by row from the wall, ROW to a row,
 generator makes them): the first row's spacing across (its width / (ROW - 1)) and its gap to the
 second row (over the rows' central halves), in units of the initial spacing DX; the mean smallest
 and largest axis of H over the first row's central half, and the smallest axis of any particle, in
-units of the initial h H0.
+units of the initial h H0. Then, at the last frame, the same mean axes row by row up the plate.
 usage: xvfb-run -a pvbatch tests/paraview_foot_axes.py RUN.pvd DX H0 ROW
 (README, ASPH's cost: the G smoothing and the time step.)
 """
@@ -37,7 +37,19 @@ for t in reader.TimestepValues:
         values = [axes.GetComponent(i, c) for c in range(axes.GetNumberOfComponents())]
         return min(values), max(values)
 
-    lo = sum(extremes(i)[0] for i in centre) / len(centre) / h0
-    hi = sum(extremes(i)[1] for i in centre) / len(centre) / h0
+    def row_axes(r):
+        ids = [r * row + i for i in centre]
+        return (sum(extremes(i)[0] for i in ids) / len(ids) / h0,
+                sum(extremes(i)[1] for i in ids) / len(ids) / h0)
+
+    lo, hi = row_axes(0)
     lowest = min(extremes(i)[0] for i in range(n)) / h0
     print("| %.1f | %.3f | %.3f | %.3f | %.3f | %.3f |" % (1e6 * t, gap, across, lo, hi, lowest))
+
+print()
+print("| row (from the wall), at %.1f us | smallest axis / h0 | largest axis / h0 |" % (1e6 * t))
+print("|---|---|---|")
+r = 0
+while (r + 1) * row <= n:
+    print("| %d | %.3f | %.3f |" % ((r,) + row_axes(r)))
+    r = 2 * r if r else 1
