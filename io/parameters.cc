@@ -209,6 +209,9 @@ void declare_all(ParameterHandler& ph, const Counts& n) {
                    "standard: drho_i/dt = sum_j m_j v_ij.gradW (Eq. 19); normalised: rho_i sum_j V_j v_ij.gradW");
   ph.declare_entry("G smoothing interval", "2", Patterns::Integer(0),
                    "ASPH: smooth the G = H^-1 field every this many steps (0: never)");
+  ph.declare_entry("Time step length", "smallest axis", Patterns::Selection("smallest axis|mean axis"),
+                   "ASPH: the length in the time step's CFL and acceleration limits, H's smallest axis "
+                   "or its geometric-mean axis det(H)^(1/dim)");
   ph.declare_entry("Artificial stress", "0", Patterns::Double(0, 2),
                    "Monaghan (2000) artificial stress epsilon against the tensile instability (0: off; 0.3 typical)");
   ph.declare_entry("Artificial stress exponent", "4", Patterns::Double(1, 12), "n in (W_ij / W(dx))^n");
@@ -687,6 +690,7 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   sc.sph.normalised_continuity = ph.get("Continuity") == "normalised";
   sc.sph.summation_density = ph.get("Density") == "summation";
   sc.sph.g_smoothing_interval = int(ph.get_integer("G smoothing interval"));
+  sc.sph.step_from_mean_axis = ph.get("Time step length") == "mean axis";
   sc.sph.ideal_h = ph.get("H update") == "ideal";
   sc.sph.artificial_stress = ph.get_double("Artificial stress");
   sc.sph.artificial_stress_n = ph.get_double("Artificial stress exponent");
@@ -733,7 +737,8 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
     for (const auto& o : overrides) keys.insert(o.substr(0, o.find('=')));
     const bool particles = sc.method != problems::Method::fem;
     const bool asph = particles && sc.sph.asph;
-    const std::set<std::string> asph_only{"SPH/G smoothing interval", "SPH/H update",
+    const std::set<std::string> asph_only{"SPH/G smoothing interval", "SPH/Time step length",
+                                          "SPH/H update",
                                           "SPH/Ideal H blend", "SPH/Maximum anisotropy"};
     const std::string method = ph.get("Method");
     for (const auto& key : keys) {

@@ -23,6 +23,7 @@
 #include "sph/smoothing.h"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -46,6 +47,9 @@ struct SphOptions {
   bool summation_density = false;
   bool asph = false;          ///< tensor smoothing H (ASPH) instead of scalar h
   int g_smoothing_interval = 2; ///< ASPH: smooth the G field every this many steps (0: never)
+  /// ASPH: the time step's length from H's geometric-mean axis, det(H)^(1/dim), instead of its
+  /// smallest axis (the default: the shortest kernel extent sets the step)
+  bool step_from_mean_axis = false;
   bool ideal_h = false;       ///< ASPH: blend H towards the neighbours' "ideal H" every step
   double ideal_h_blend = 0.2; ///< ASPH: weight of the ideal H in that blend
   double h_over_dx = 1.2;     ///< smoothing length over particle spacing (ideal H, artificial stress)
@@ -176,7 +180,11 @@ public:
   const Rates<dim>& rates() const { return r_; }
   const std::vector<materials::Material>& materials() const { return materials_; }
   /// The smoothing length that sets particle i's time step (ASPH: the smallest axis of H).
-  double step_length(std::size_t i) const { return opt_.asph ? h_lo_[i] : p_.h[i]; }
+  double step_length(std::size_t i) const {
+    if (!opt_.asph) return p_.h[i];
+    if (!opt_.step_from_mean_axis) return h_lo_[i];
+    return std::pow(std::abs(p_.H[i].determinant()), 1.0 / dim);
+  }
   /// The largest kernel support of a real particle (ASPH: along the largest axis of H) [m].
   double largest_support() const;
   std::size_t n_real() const { return p_.n_real; }

@@ -234,6 +234,36 @@ TEST(AsphEvolution, FollowsTheLatticeAtTheFootOfATaylorPlate) {
   EXPECT_NEAR(hi / (1.2 * across), 1.0, 0.1);
 }
 
+TEST(AsphTimeStep, FromTheSmallestOrTheMeanAxisOfH) {
+  // A lattice at rest, every H = 1.2 dx diag(0.5, 2): the CFL step follows H's smallest axis,
+  // 0.6 dx, or with Time step length = mean axis its geometric mean, 1.2 dx: exactly twice as long.
+  problems::Scene sc = asph_2d_unsmoothed(1);
+  materials::Material m;
+  m.density = 1000;
+  m.eos = std::make_shared<materials::LinearEos>(1000, 1500);
+  m.strength = std::make_shared<materials::NoStrength>();
+  sc.materials = {m};
+  const double dx = 1e-3;
+  problems::BodySpec b;
+  b.lower_corner = {0, 0};
+  b.size = {10 * dx, 10 * dx};
+  b.counts = {10, 10};
+  b.velocity = {0, 0};
+  sc.bodies = {b};
+  auto particles = problems::build_particles<2>(sc);
+  particles.H.assign(particles.size(), sph::MatD<2>(1.2 * dx * Eigen::Vector2d(0.5, 2).asDiagonal()));
+  double dt[2];
+  for (const bool mean : {false, true}) {
+    sc.sph.step_from_mean_axis = mean;
+    sph::ParticleSystem<2> sys(sc.materials, sc.sph, {}, particles);
+    sys.initialise();
+    const auto vote = sys.stable_time_step();
+    EXPECT_EQ(vote.reason, "CFL");
+    dt[mean] = vote.dt;
+  }
+  EXPECT_NEAR(dt[1] / dt[0], 2.0, 1e-12);
+}
+
 TEST(AsphConservation, MomentumToRoundOffInACollision) {
   const auto out = test_scenes::collide(test_scenes::two_blocks(0.3, 0.0, true), 4e-6);
   EXPECT_LT(out.momentum_rel, 1e-12);
