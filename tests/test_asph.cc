@@ -148,22 +148,28 @@ static problems::Scene asph_2d_unsmoothed(double viscosity) {
   return sc;
 }
 
+/// The scene's one material and body: a linear-EOS fluid (1000 kg/m^3, sound speed c0, no
+/// strength) as an n x n lattice of spacing dx at rest, its lower corner at (corner, corner).
+static void set_linear_lattice(problems::Scene& sc, double c0, int n, double dx, double corner) {
+  materials::Material m;
+  m.density = 1000;
+  m.eos = std::make_shared<materials::LinearEos>(1000, c0);
+  m.strength = std::make_shared<materials::NoStrength>();
+  sc.materials = {m};
+  problems::BodySpec b;
+  b.lower_corner = {corner, corner};
+  b.size = {n * dx, n * dx};
+  b.counts = {n, n};
+  b.velocity = {0, 0};
+  sc.bodies = {b};
+}
+
 TEST(AsphEvolution, LatticeUnderUniformCompressionFollowsTheCompressionRatio) {
   // A 30 x 30 lattice with no forces at all (zero pressure, no strength, no viscosity) moving
   // ballistically with v = (-a x, 0): x(t) = x0 (1 - a t), a uniform compression along x.
   problems::Scene sc = asph_2d_unsmoothed(0);
-  materials::Material m;
-  m.density = 1000;
-  m.eos = std::make_shared<materials::LinearEos>(1000, 0.0);
-  m.strength = std::make_shared<materials::NoStrength>();
-  sc.materials = {m};
   const double dx = 1e-3, a = 1000.0; // 1/s
-  problems::BodySpec b;
-  b.lower_corner = {-15 * dx, -15 * dx};
-  b.size = {30 * dx, 30 * dx};
-  b.counts = {30, 30};
-  b.velocity = {0, 0};
-  sc.bodies = {b};
+  set_linear_lattice(sc, 0.0, 30, dx, -15 * dx);
   auto particles = problems::build_particles<2>(sc);
   for (std::size_t i = 0; i < particles.size(); ++i) particles.v[i] = {-a * particles.x[i][0], 0.0};
   sph::ParticleSystem<2> sys(sc.materials, sc.sph, {}, particles);
@@ -238,18 +244,8 @@ TEST(AsphTimeStep, FromTheSmallestOrTheMeanAxisOfH) {
   // A lattice at rest, every H = 1.2 dx diag(0.5, 2): the CFL step follows H's smallest axis,
   // 0.6 dx, or with Time step length = mean axis its geometric mean, 1.2 dx: exactly twice as long.
   problems::Scene sc = asph_2d_unsmoothed(1);
-  materials::Material m;
-  m.density = 1000;
-  m.eos = std::make_shared<materials::LinearEos>(1000, 1500);
-  m.strength = std::make_shared<materials::NoStrength>();
-  sc.materials = {m};
   const double dx = 1e-3;
-  problems::BodySpec b;
-  b.lower_corner = {0, 0};
-  b.size = {10 * dx, 10 * dx};
-  b.counts = {10, 10};
-  b.velocity = {0, 0};
-  sc.bodies = {b};
+  set_linear_lattice(sc, 1500, 10, dx, 0);
   auto particles = problems::build_particles<2>(sc);
   particles.H.assign(particles.size(), sph::MatD<2>(1.2 * dx * Eigen::Vector2d(0.5, 2).asDiagonal()));
   double dt[2];
