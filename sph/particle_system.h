@@ -179,7 +179,8 @@ public:
   const Particles<dim>& particles() const { return p_; }
   const Rates<dim>& rates() const { return r_; }
   const std::vector<materials::Material>& materials() const { return materials_; }
-  /// The smoothing length that sets particle i's time step (ASPH: the smallest axis of H).
+  /// The smoothing length that sets particle i's time step (ASPH: the smallest axis of H, or with
+  /// step_from_mean_axis its geometric-mean axis).
   double step_length(std::size_t i) const {
     if (!opt_.asph) return p_.h[i];
     if (!opt_.step_from_mean_axis) return h_lo_[i];
@@ -270,10 +271,10 @@ private:
   std::vector<MatD<dim>> sig_; ///< (-p I + s) / rho^2 of every particle, for the pair loop
   std::vector<double> vol_;    ///< m / rho of every particle
   std::vector<MatD<dim>> art_; ///< artificial stress of every particle (when on)
-  /// What a pair shares, stored per list entry (i -> j): grad_i W_ij, W_ij, Monaghan's Pi_ij and
-  /// -mu_ij (0 when receding), and the artificial-stress factor (W_ij / W(dx))^n.
-  /// A pair's kernel gradient, viscosity and its mu; all zero outside both supports, where they
-  /// add nothing to the sums (kept small: the pair loop streams them from memory).
+  /// What a pair shares, stored per list entry (i -> j): grad_i W_ij, Monaghan's Pi_ij and -mu_ij
+  /// (0 when receding); all zero outside both supports, where they add nothing to the sums. Kept
+  /// small, as the pair loop streams them from memory: W_ij and the artificial-stress factor sit
+  /// in pair_w_ and pair_fn_, written only on the steps that use them.
   struct PairTerms {
     Vec<dim> grad;
     double pi, mu;

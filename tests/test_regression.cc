@@ -76,8 +76,8 @@ TEST(TaylorPlate, FemShapeWithinTheIssueBounds) {
 TEST(TaylorPlate, HybridShapeWithinTheIssueBounds) {
   // the FE plate converting into ASPH particles near the impact face: the issue's bounds
   // [2.00, 2.25] x [1.45, 1.85] cm (EPIC-2 2.11 x 1.70); measured 2.091 x 1.728 cm. Energy, the
-  // walls' share on the books: measured 8.0e-5, asserted 2e-4 (with the mesh nodes' G in the particles' G field it was
-  // 6.8e-4, README); mass to the round-off of the conversions.
+  // walls' share on the books: measured 8.0e-5, asserted 2e-4 (with the mesh nodes' G in the
+  // particles' G field it was 6.8e-4, README); mass to the round-off of the conversions.
   const auto s = summary("taylor_plate_hybrid");
   expect_taylor_plate(s, 0.0185, 2e-4, 1e-12);
   expect_wall_took_the_bottom_row(s);
