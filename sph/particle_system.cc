@@ -193,9 +193,12 @@ void ParticleSystem<dim>::update_inverse_tensors() {
   det_g_.resize(std::size_t(n));
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
-    G_[i] = p_.H[i].inverse();
-    det_g_[i] = std::abs(G_[i].determinant());
-    G2_[i] = G_[i] * G_[i];
+    // G in registers, each result stored once: storing G and reading it back at once for G G, in
+    // loads wider than its stores, stalls the store forwarding of every particle
+    const MatD<dim> g = p_.H[i].inverse();
+    for (int b = 0; b < dim; ++b) G2_[i].col(b) = g * g.col(b);
+    det_g_[i] = std::abs(g.determinant());
+    G_[i] = g;
   }
 }
 
@@ -696,7 +699,10 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
       max_mu = std::max(max_mu, t.mu);
 
       drho += (opt_.normalised_continuity ? rhoi * vol_[j] : mj) * v_dot_grad;
-      L -= vol_[j] * vij * gradW.transpose();
+      // L -= V_j v_ij (x) gradW, column by column: a 2x2 temporary would be stored in halves and
+      // reloaded whole, which stalls store forwarding where Eigen packs Matrix2d in one AVX register
+      const Vec<dim> vol_vij = vol_[j] * vij;
+      for (int b = 0; b < dim; ++b) L.col(b) -= gradW[b] * vol_vij;
       const Vec<dim> sig_i_grad = sig[i] * gradW;
       dv += mj * (sig_i_grad + sig[j] * gradW - t.pi * gradW);
       de += -mj * vij.dot(sig_i_grad) + 0.5 * mj * t.pi * v_dot_grad;
