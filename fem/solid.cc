@@ -261,10 +261,16 @@ void Solid<dim>::compute_forces(double dt) {
     double volume = 0, div = 0, volume_mid = 0, det_lo = std::numeric_limits<double>::infinity(),
            det_hi = 0;
     for (int q = 0; q < qpoints_per_cell; ++q) {
+      // (the outer products summed column by column: a dim x dim temporary would be stored in
+      // halves and reloaded whole where Eigen packs a 2x2 matrix in one AVX register, which
+      // stalls store forwarding on every term)
       MatD J = MatD::Zero(), J_mid = MatD::Zero();
       for (int a = 0; a < nodes_per_cell; ++a) {
-        J += X[a] * ref_grad_[q][a].transpose();
-        J_mid += (X[a] - (0.5 * dt) * V[a]) * ref_grad_[q][a].transpose();
+        const Vec<dim> x_mid = X[a] - (0.5 * dt) * V[a];
+        for (int b = 0; b < dim; ++b) {
+          J.col(b) += ref_grad_[q][a][b] * X[a];
+          J_mid.col(b) += ref_grad_[q][a][b] * x_mid;
+        }
       }
       const double det = J.determinant(), det_mid = J_mid.determinant();
       det_lo = std::min({det_lo, det, det_mid});
@@ -273,7 +279,8 @@ void Solid<dim>::compute_forces(double dt) {
       L[q] = MatD::Zero();
       for (int a = 0; a < nodes_per_cell; ++a) {
         grad[q][a] = inv_t * ref_grad_[q][a];
-        L[q] += V[a] * (inv_t_mid * ref_grad_[q][a]).transpose();
+        const Vec<dim> g_mid = inv_t_mid * ref_grad_[q][a];
+        for (int b = 0; b < dim; ++b) L[q].col(b) += g_mid[b] * V[a];
       }
       dV[q] = det * ref_weight_[q];
       volume += dV[q];
