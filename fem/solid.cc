@@ -575,7 +575,7 @@ auto Solid<dim>::gauss_points(std::size_t c) const -> std::array<GaussPoint, qpo
       const int k = cell_nodes_[c][a];
       g.x += ref_value_[q][a] * x_[k];
       g.v += ref_value_[q][a] * v_[k];
-      g.J += x_[k] * ref_grad_[q][a].transpose();
+      for (int b = 0; b < dim; ++b) g.J.col(b) += ref_grad_[q][a][b] * x_[k];
     }
     g.mass = qp_mass_[c][q];
   }
@@ -595,14 +595,15 @@ auto Solid<dim>::sub_cells(std::size_t c) const -> std::array<SubCell, qpoints_p
       const int k = cell_nodes_[c][a];
       s.x += sub_value_[q][a] * x_[k];
       s.v += sub_value_[q][a] * v_[k];
-      s.J += x_[k] * sub_grad_[q][a].transpose();
+      for (int b = 0; b < dim; ++b) s.J.col(b) += sub_grad_[q][a][b] * x_[k];
     }
     // the sub-cell's volume: its own Gauss rule, weights scaled by its share 2^-dim
     s.volume = 0;
     for (int g = 0; g < qpoints_per_cell; ++g) {
       MatD J = MatD::Zero();
       for (int a = 0; a < nodes_per_cell; ++a)
-        J += x_[cell_nodes_[c][a]] * sub_quad_grad_[q][g][a].transpose();
+        for (int b = 0; b < dim; ++b)
+          J.col(b) += sub_quad_grad_[q][g][a][b] * x_[cell_nodes_[c][a]];
       s.volume += J.determinant() * ref_weight_[g] / qpoints_per_cell;
     }
   }

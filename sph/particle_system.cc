@@ -63,7 +63,9 @@ void ParticleSystem<dim>::ideal_h_update() {
       const Vec<dim> eta = G_[i] * (p_.x[i] - p_.x[j]);
       const double q2 = eta.squaredNorm();
       if (q2 <= 0 || q2 >= K::support * K::support) continue;
-      psi += (K::f(std::sqrt(q2)) / q2) * eta * eta.transpose();
+      // (column by column: a 2x2 outer-product temporary stalls store forwarding under AVX)
+      const Vec<dim> w_eta = (K::f(std::sqrt(q2)) / q2) * eta;
+      for (int b = 0; b < dim; ++b) psi.col(b) += eta[b] * w_eta;
     }
     if (psi.trace() <= 0) { // no neighbours: keep H
       next[i] = p_.H[i];
