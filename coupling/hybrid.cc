@@ -60,7 +60,8 @@ Eigen::Matrix<double, dim, dim> jacobian(const fem::Solid<dim>& solid, std::size
       grad[d] = g;
     }
     const auto& x = solid.positions()[std::size_t(solid.cell_nodes(c)[std::size_t(a)])];
-    for (int b = 0; b < dim; ++b) J.col(b) += grad[b] * x; // (an outer product stalls under AVX)
+    for (int b = 0; b < dim; ++b)
+      J.col(b) += grad[b] * x; // (an outer product stalls under AVX)
   }
   return J;
 }

@@ -280,7 +280,8 @@ void Solid<dim>::compute_forces(double dt) {
       for (int a = 0; a < nodes_per_cell; ++a) {
         grad[q][a] = inv_t * ref_grad_[q][a];
         const Vec<dim> g_mid = inv_t_mid * ref_grad_[q][a];
-        for (int b = 0; b < dim; ++b) L[q].col(b) += g_mid[b] * V[a];
+        for (int b = 0; b < dim; ++b)
+          L[q].col(b) += g_mid[b] * V[a];
       }
       dV[q] = det * ref_weight_[q];
       volume += dV[q];
@@ -575,7 +576,8 @@ auto Solid<dim>::gauss_points(std::size_t c) const -> std::array<GaussPoint, qpo
       const int k = cell_nodes_[c][a];
       g.x += ref_value_[q][a] * x_[k];
       g.v += ref_value_[q][a] * v_[k];
-      for (int b = 0; b < dim; ++b) g.J.col(b) += ref_grad_[q][a][b] * x_[k];
+      for (int b = 0; b < dim; ++b)
+        g.J.col(b) += ref_grad_[q][a][b] * x_[k];
     }
     g.mass = qp_mass_[c][q];
   }
@@ -595,7 +597,8 @@ auto Solid<dim>::sub_cells(std::size_t c) const -> std::array<SubCell, qpoints_p
       const int k = cell_nodes_[c][a];
       s.x += sub_value_[q][a] * x_[k];
       s.v += sub_value_[q][a] * v_[k];
-      for (int b = 0; b < dim; ++b) s.J.col(b) += sub_grad_[q][a][b] * x_[k];
+      for (int b = 0; b < dim; ++b)
+        s.J.col(b) += sub_grad_[q][a][b] * x_[k];
     }
     // the sub-cell's volume: its own Gauss rule, weights scaled by its share 2^-dim
     s.volume = 0;

@@ -65,7 +65,8 @@ void ParticleSystem<dim>::ideal_h_update() {
       if (q2 <= 0 || q2 >= K::support * K::support) continue;
       // (column by column: a 2x2 outer-product temporary stalls store forwarding under AVX)
       const Vec<dim> w_eta = (K::f(std::sqrt(q2)) / q2) * eta;
-      for (int b = 0; b < dim; ++b) psi.col(b) += eta[b] * w_eta;
+      for (int b = 0; b < dim; ++b)
+        psi.col(b) += eta[b] * w_eta;
     }
     if (psi.trace() <= 0) { // no neighbours: keep H
       next[i] = p_.H[i];
@@ -198,7 +199,8 @@ void ParticleSystem<dim>::update_inverse_tensors() {
     // G in registers, each result stored once: storing G and reading it back at once for G G, in
     // loads wider than its stores, stalls the store forwarding of every particle
     const MatD<dim> g = p_.H[i].inverse();
-    for (int b = 0; b < dim; ++b) G2_[i].col(b) = g * g.col(b);
+    for (int b = 0; b < dim; ++b)
+      G2_[i].col(b) = g * g.col(b);
     det_g_[i] = std::abs(g.determinant());
     G_[i] = g;
   }
@@ -702,9 +704,11 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
 
       drho += (opt_.normalised_continuity ? rhoi * vol_[j] : mj) * v_dot_grad;
       // L -= V_j v_ij (x) gradW, column by column: a 2x2 temporary would be stored in halves and
-      // reloaded whole, which stalls store forwarding where Eigen packs Matrix2d in one AVX register
+      // reloaded whole, which stalls store forwarding where Eigen packs Matrix2d in one AVX
+      // register
       const Vec<dim> vol_vij = vol_[j] * vij;
-      for (int b = 0; b < dim; ++b) L.col(b) -= gradW[b] * vol_vij;
+      for (int b = 0; b < dim; ++b)
+        L.col(b) -= gradW[b] * vol_vij;
       const Vec<dim> sig_i_grad = sig[i] * gradW;
       dv += mj * (sig_i_grad + sig[j] * gradW - t.pi * gradW);
       de += -mj * vij.dot(sig_i_grad) + 0.5 * mj * t.pi * v_dot_grad;
