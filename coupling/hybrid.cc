@@ -59,9 +59,8 @@ Eigen::Matrix<double, dim, dim> jacobian(const fem::Solid<dim>& solid, std::size
         if (e != d) g *= (a >> e) & 1 ? xi[e] : 1 - xi[e];
       grad[d] = g;
     }
-    const auto& x = solid.positions()[std::size_t(solid.cell_nodes(c)[std::size_t(a)])];
-    for (int b = 0; b < dim; ++b)
-      J.col(b) += grad[b] * x; // (an outer product stalls under AVX)
+    materials::add_outer(J, solid.positions()[std::size_t(solid.cell_nodes(c)[std::size_t(a)])],
+                         grad);
   }
   return J;
 }

@@ -261,16 +261,10 @@ void Solid<dim>::compute_forces(double dt) {
     double volume = 0, div = 0, volume_mid = 0, det_lo = std::numeric_limits<double>::infinity(),
            det_hi = 0;
     for (int q = 0; q < qpoints_per_cell; ++q) {
-      // (the outer products summed column by column: a dim x dim temporary would be stored in
-      // halves and reloaded whole where Eigen packs a 2x2 matrix in one AVX register, which
-      // stalls store forwarding on every term)
       MatD J = MatD::Zero(), J_mid = MatD::Zero();
       for (int a = 0; a < nodes_per_cell; ++a) {
-        const Vec<dim> x_mid = X[a] - (0.5 * dt) * V[a];
-        for (int b = 0; b < dim; ++b) {
-          J.col(b) += ref_grad_[q][a][b] * X[a];
-          J_mid.col(b) += ref_grad_[q][a][b] * x_mid;
-        }
+        materials::add_outer(J, X[a], ref_grad_[q][a]);
+        materials::add_outer(J_mid, Vec<dim>(X[a] - (0.5 * dt) * V[a]), ref_grad_[q][a]);
       }
       const double det = J.determinant(), det_mid = J_mid.determinant();
       det_lo = std::min({det_lo, det, det_mid});
@@ -279,9 +273,7 @@ void Solid<dim>::compute_forces(double dt) {
       L[q] = MatD::Zero();
       for (int a = 0; a < nodes_per_cell; ++a) {
         grad[q][a] = inv_t * ref_grad_[q][a];
-        const Vec<dim> g_mid = inv_t_mid * ref_grad_[q][a];
-        for (int b = 0; b < dim; ++b)
-          L[q].col(b) += g_mid[b] * V[a];
+        materials::add_outer(L[q], V[a], Vec<dim>(inv_t_mid * ref_grad_[q][a]));
       }
       dV[q] = det * ref_weight_[q];
       volume += dV[q];
@@ -576,8 +568,7 @@ auto Solid<dim>::gauss_points(std::size_t c) const -> std::array<GaussPoint, qpo
       const int k = cell_nodes_[c][a];
       g.x += ref_value_[q][a] * x_[k];
       g.v += ref_value_[q][a] * v_[k];
-      for (int b = 0; b < dim; ++b)
-        g.J.col(b) += ref_grad_[q][a][b] * x_[k];
+      materials::add_outer(g.J, x_[k], ref_grad_[q][a]);
     }
     g.mass = qp_mass_[c][q];
   }
@@ -597,16 +588,14 @@ auto Solid<dim>::sub_cells(std::size_t c) const -> std::array<SubCell, qpoints_p
       const int k = cell_nodes_[c][a];
       s.x += sub_value_[q][a] * x_[k];
       s.v += sub_value_[q][a] * v_[k];
-      for (int b = 0; b < dim; ++b)
-        s.J.col(b) += sub_grad_[q][a][b] * x_[k];
+      materials::add_outer(s.J, x_[k], sub_grad_[q][a]);
     }
     // the sub-cell's volume: its own Gauss rule, weights scaled by its share 2^-dim
     s.volume = 0;
     for (int g = 0; g < qpoints_per_cell; ++g) {
       MatD J = MatD::Zero();
       for (int a = 0; a < nodes_per_cell; ++a)
-        for (int b = 0; b < dim; ++b)
-          J.col(b) += sub_quad_grad_[q][g][a][b] * x_[cell_nodes_[c][a]];
+        materials::add_outer(J, x_[cell_nodes_[c][a]], sub_quad_grad_[q][g][a]);
       s.volume += J.determinant() * ref_weight_[g] / qpoints_per_cell;
     }
   }

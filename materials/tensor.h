@@ -34,4 +34,13 @@ inline double equivalent_rate(const Mat3& d) {
   return std::sqrt(2.0 / 3.0 * dd.cwiseProduct(dd).sum());
 }
 
+/// m += a b^T, summed column by column. (Not through a temporary: under AVX, Eigen packs a 2x2
+/// matrix in one register, and a 2x2 temporary stored in halves and reloaded whole stalls store
+/// forwarding on every term.)
+template <class M, class A, class B>
+inline void add_outer(M& m, const A& a, const B& b) {
+  for (Eigen::Index c = 0; c < b.size(); ++c)
+    m.col(c) += b[c] * a;
+}
+
 } // namespace materials

@@ -63,10 +63,7 @@ void ParticleSystem<dim>::ideal_h_update() {
       const Vec<dim> eta = G_[i] * (p_.x[i] - p_.x[j]);
       const double q2 = eta.squaredNorm();
       if (q2 <= 0 || q2 >= K::support * K::support) continue;
-      // (column by column: a 2x2 outer-product temporary stalls store forwarding under AVX)
-      const Vec<dim> w_eta = (K::f(std::sqrt(q2)) / q2) * eta;
-      for (int b = 0; b < dim; ++b)
-        psi.col(b) += eta[b] * w_eta;
+      materials::add_outer(psi, ((K::f(std::sqrt(q2)) / q2) * eta).eval(), eta);
     }
     if (psi.trace() <= 0) { // no neighbours: keep H
       next[i] = p_.H[i];
@@ -703,12 +700,7 @@ void ParticleSystem<dim>::pair_loop(const Smoothing& smoothing) {
       max_mu = std::max(max_mu, t.mu);
 
       drho += (opt_.normalised_continuity ? rhoi * vol_[j] : mj) * v_dot_grad;
-      // L -= V_j v_ij (x) gradW, column by column: a 2x2 temporary would be stored in halves and
-      // reloaded whole, which stalls store forwarding where Eigen packs Matrix2d in one AVX
-      // register
-      const Vec<dim> vol_vij = vol_[j] * vij;
-      for (int b = 0; b < dim; ++b)
-        L.col(b) -= gradW[b] * vol_vij;
+      materials::add_outer(L, ((-vol_[j]) * vij).eval(), gradW); // L -= V_j v_ij (x) gradW
       const Vec<dim> sig_i_grad = sig[i] * gradW;
       dv += mj * (sig_i_grad + sig[j] * gradW - t.pi * gradW);
       de += -mj * vij.dot(sig_i_grad) + 0.5 * mj * t.pi * v_dot_grad;
