@@ -1,8 +1,9 @@
 /**
  * @file bench/bench_taylor.cc
  * @brief Speed of the Taylor plate (Liu, Liu & Lam 2006, Sect. 6.1) to 100 us with 1 and 2 threads,
- *        SPH and ASPH, beside the paper's Table 2 (712.5 s SPH, 2765.9 s ASPH), and where ASPH's
- *        extra cost goes. Prints figures; decides nothing.
+ *        SPH and ASPH, beside the paper's Table 2 (712.5 s SPH, 2765.9 s ASPH), where ASPH's
+ *        extra cost goes, and what the 1.5x target leaves an ASPH step against what ASPH's own
+ *        work costs. Prints figures; decides nothing.
  *
  * usage: bench_taylor [REPEATS [SPH.prm ASPH.prm]]   (default: 3, problems/taylor_plate/{sph,asph}.prm)
  * Each figure is the fastest of REPEATS rounds (each round runs all four in turn).
@@ -129,5 +130,28 @@ int main(int argc, char** argv) {
                 "the other %.0f\n",
                 1e6 * a.stages.pairs_on_smoothing_steps / ns, ns,
                 1e6 * (a.stages.pairs - a.stages.pairs_on_smoothing_steps) / (na - ns), na - ns);
+
+  // The target, 1.5x SPH's wall time, spread over ASPH's steps: what an ASPH step may cost
+  // beyond an SPH step, against what ASPH's own work costs a step (1 thread)
+  const double wb = b.summary.wall_s;
+  const double budget = 1e6 * (1.5 * wb / na - wb / nb);
+  const double smoothing = 1e6 * (a.stages.g_smoothing + in_loop) / na;
+  const double kernel = 1e6 * ((a.stages.pairs - in_loop) / na - b.stages.pairs / nb);
+  const double h_update = 1e6 * (a.stages.integrate / na - b.stages.integrate / nb);
+  const double lists = 1e6 * (a.stages.neighbours / na - b.stages.neighbours / nb);
+  std::printf(
+      "\nASPH's steps alone, at SPH's cost per step: %.3f s, %.2fx SPH's %.3f s. The 1.5x target "
+      "leaves %.1f us per ASPH step beyond SPH's %.1f us (%.0f %%); ASPH's own work per step:\n\n",
+      wb * na / nb, na / nb, wb, budget, 1e6 * wb / nb, 100 * budget * nb / (1e6 * wb));
+  std::printf("| ASPH's own work, 1 thread | us/step |\n|---|---|\n");
+  std::printf("| G-field smoothing (its pass, and its sums in the pair loop) | %.1f |\n",
+              smoothing);
+  std::printf("| H update and limits (integration beyond SPH's) | %.1f |\n", h_update);
+  std::printf("| neighbour lists beyond SPH's | %.1f |\n", lists);
+  std::printf("| subtotal, outside the pair kernel | %.1f |\n", smoothing + h_update + lists);
+  std::printf("| pair loop beyond SPH's (two tensor kernels a pair, G G and det G) | %.1f |\n",
+              kernel);
+  std::printf("| all | %.1f |\n| the 1.5x budget | %.1f |\n", smoothing + h_update + lists + kernel,
+              budget);
   return 0;
 }
