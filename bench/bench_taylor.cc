@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
   const double h_update = 1e6 * (a.stages.integrate / na - b.stages.integrate / nb);
   const double lists = 1e6 * (a.stages.neighbours / na - b.stages.neighbours / nb);
   std::printf(
-      "\nASPH's steps alone, at SPH's cost per step: %.3f s, %.2fx SPH's %.3f s. The 1.5x target "
+      "\nASPH's steps alone, at SPH's cost per step: %.3f s, %.2fx SPH's %.3f s.\nThe 1.5x target "
       "leaves %.1f us per ASPH step beyond SPH's %.1f us (%.0f %%); ASPH's own work per step:\n\n",
       wb * na / nb, na / nb, wb, budget, 1e6 * wb / nb, 100 * budget * nb / (1e6 * wb));
   std::printf("| ASPH's own work, 1 thread | us/step |\n|---|---|\n");
