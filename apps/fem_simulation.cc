@@ -278,7 +278,7 @@ void FemSimulation<dim>::run() {
             io::write_summary(summary_path, summary_);
           }},
          *this};
-  step_to_end(scene_, loop, t, step, progress);
+  step_to_end(scene_, loop, t, step, progress, summary_.step_limits);
   fill_summary(step, t, wall());
   io::write_summary(summary_path, summary_);
 }

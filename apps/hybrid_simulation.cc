@@ -336,7 +336,7 @@ void HybridSimulation<dim>::run() {
           writer, summary_path, history_name, mesh_prefix, wall};
 
   model.frame();
-  step_to_end(scene_, model, t, step, progress);
+  step_to_end(scene_, model, t, step, progress, summary_.step_limits);
   io::write_atomically((dir / "conversions.csv").string(), conversion_table(hybrid_->log()));
   fill_summary(step, t, wall(), pairs);
   io::write_summary(summary_path, summary_);

@@ -99,12 +99,13 @@ struct StepLimit {
 };
 
 /**
- * Step `model` from (t, step) to the scene's end time, then write its frame and checkpoint. The
+ * Step `model` from (t, step) to the scene's end time, counting in `tally` what set each step,
+ * then write its frame and checkpoint. The
  * model provides
  *   StepLimit limit();                       the stable step of the present state
  *   void advance(double dt, double t, long step);  one step, ending at time t as step `step`
- *   void check();                            throws sph::StateError / fem::ElementError on a bad state
- *   void frame(); void checkpoint();         at their intervals (the model knows t and step)
+ *   void check();                            throws sph::StateError / fem::ElementError on a bad
+ * state void frame(); void checkpoint();         at their intervals (the model knows t and step)
  *   void hold();                             keep (in memory) a checkpoint of the present state
  *   std::size_t count();                     particles or elements, for the progress line
  *   void stopped(const std::string& why);    the error path: a last frame of the bad state, the
@@ -153,7 +154,7 @@ inline void warn_of_step_budget(const problems::Scene& scene, const StepLimit& f
 
 template <class Model>
 StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, long& step,
-                      io::Progress& progress) {
+                      io::Progress& progress, io::StepTally& tally) {
   StepLimit limit{0, "start", ""};
   double dt_first = 0;
   try {
@@ -178,6 +179,7 @@ StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, lon
         throw sph::StateError(msg.str(), -1);
       }
       const double dt = std::min(limit.dt, scene.end_time - t);
+      tally.add(limit.reason, limit.where); // (the last step may be cut to the end time)
       model.advance(dt, t + dt, step + 1);
       t += dt;
       ++step;

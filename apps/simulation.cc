@@ -143,7 +143,7 @@ void Simulation<dim>::run() {
           }},
          *this,
          pairs};
-  step_to_end(scene_, loop, t, step, progress);
+  step_to_end(scene_, loop, t, step, progress, summary_.step_limits);
   fill_summary(step, t, wall(), pairs);
   io::write_summary(summary_path, summary_);
 }

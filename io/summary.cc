@@ -8,6 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <vector>
+
 namespace io {
 
 std::string to_json(const RunSummary& s) {
@@ -24,6 +27,20 @@ std::string to_json(const RunSummary& s) {
               {"particles", s.particles},
               {"pair_interactions_per_s", s.pair_interactions_per_s}};
   if (s.particles > 0) j["run"]["neighbour_list_builds"] = s.list_builds;
+  nlohmann::ordered_json limits = nlohmann::ordered_json::object();
+  for (const auto& [reason, n] : s.step_limits.by_reason)
+    limits[reason] = n;
+  j["run"]["steps_by_limit"] = limits;
+  // the five that set the most steps, most first (ties in name order)
+  std::vector<std::pair<std::string, long>> top(s.step_limits.by_where.begin(),
+                                                s.step_limits.by_where.end());
+  std::stable_sort(top.begin(), top.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  if (top.size() > 5) top.resize(5);
+  nlohmann::ordered_json setters = nlohmann::ordered_json::array();
+  for (const auto& [where, n] : top)
+    setters.push_back({{"where", where}, {"steps", n}});
+  j["run"]["step_set_most_by"] = setters;
   if (s.elements > 0) {
     j["run"]["elements"] = s.elements;
     j["run"]["nodes"] = s.nodes;

@@ -6,9 +6,20 @@
 
 #include "problems/observables.h"
 
+#include <map>
 #include <string>
 
 namespace io {
+
+/// What set each step of a run: how many steps each limit (CFL, acceleration, ...) and each
+/// particle or element set, as the stable-step vote named them.
+struct StepTally {
+  std::map<std::string, long> by_reason, by_where;
+  void add(const std::string& reason, const std::string& where) {
+    ++by_reason[reason];
+    if (!where.empty()) ++by_where[where];
+  }
+};
 
 struct RunSummary {
   std::string scene, variant, method;
@@ -34,6 +45,9 @@ struct RunSummary {
   std::size_t elements_alive = 0;
   double interface_work_J = 0, interface_heat_J = 0;
   double conversion_mass_rel = 0, conversion_momentum_rel = 0, conversion_energy_rel = 0;
+  /// The steps of this run (since its start or restart) by what set them; summary.json keeps the
+  /// counts by limit and the five particles or elements that set the most steps.
+  StepTally step_limits;
   std::string status = "completed"; ///< or the error that stopped the run
   problems::Observables observables;
 };

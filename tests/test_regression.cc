@@ -62,6 +62,37 @@ TEST(TaylorPlate, AsphShapeWithinTheSpreadOfTable1) {
   expect_taylor_plate(s, 0.0185, 1e-3);
 }
 
+/// The summary counts every step by what set it; returns the index of the particle that set the
+/// most steps (the first of the list, which runs from the most).
+static int particle_that_set_most_steps(const nlohmann::json& s) {
+  long sum = 0;
+  for (const auto& [reason, n] : s["run"]["steps_by_limit"].items())
+    sum += n.get<long>();
+  EXPECT_EQ(sum, s["run"]["steps"].get<long>());
+  const auto& most = s["run"]["step_set_most_by"];
+  if (most.empty()) return -1;
+  for (std::size_t k = 1; k < most.size(); ++k)
+    EXPECT_GE(most[k - 1]["steps"].get<long>(), most[k]["steps"].get<long>());
+  const std::string where = most[0]["where"];
+  std::printf("step set most by %s (%ld steps)\n", where.c_str(), most[0]["steps"].get<long>());
+  return where.rfind("particle ", 0) == 0 ? std::stoi(where.substr(9)) : -1;
+}
+
+TEST(TaylorPlate, SphStepIsSetInsideThePlate) {
+  // SPH's h shrinks only with the density (h ~ rho^-1/2), not with the rows' gap: the particle
+  // that sets the most steps is not in the first row (indices 0-19; traced: particles 235, 299)
+  EXPECT_GE(particle_that_set_most_steps(summary("taylor_plate_sph")), 20);
+}
+
+TEST(TaylorPlate, AsphStepIsSetAtTheWall) {
+  // ASPH's step follows H's smallest axis, the compressed gap between the rows at the foot: the
+  // particle that sets the most steps is in the first row (traced: particles 0-19 set every step
+  // after the first 2 us)
+  const int most = particle_that_set_most_steps(summary("taylor_plate_asph"));
+  EXPECT_GE(most, 0);
+  EXPECT_LT(most, 20);
+}
+
 TEST(TaylorPlate, FemShapeWithinTheIssueBounds) {
   // the issue's bounds [2.00, 2.25] x [1.45, 1.85] cm (EPIC-2 2.11 x 1.70), with the wall a
   // symmetry plane as the particle rows' ghost rows make it: measured 2.074 x 1.779 cm (as an
