@@ -100,12 +100,11 @@ struct StepLimit {
 
 /**
  * Step `model` from (t, step) to the scene's end time, counting in `tally` what set each step,
- * then write its frame and checkpoint. The
- * model provides
+ * then write its frame and checkpoint. The model provides
  *   StepLimit limit();                       the stable step of the present state
  *   void advance(double dt, double t, long step);  one step, ending at time t as step `step`
- *   void check();                            throws sph::StateError / fem::ElementError on a bad
- * state void frame(); void checkpoint();         at their intervals (the model knows t and step)
+ *   void check();                            throws sph::StateError / fem::ElementError (bad state)
+ *   void frame(); void checkpoint();         at their intervals (the model knows t and step)
  *   void hold();                             keep (in memory) a checkpoint of the present state
  *   std::size_t count();                     particles or elements, for the progress line
  *   void stopped(const std::string& why);    the error path: a last frame of the bad state, the
