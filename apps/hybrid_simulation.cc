@@ -207,7 +207,7 @@ void HybridSimulation<dim>::run() {
   std::size_t logged = 0;
   std::ostringstream history;
   history << "t_s,particles,elements_alive,conversions,kinetic_J,internal_J,walls_J,"
-             "interface_work_J\n";
+             "interface_work_J,dt_s,dt_limit,dt_where\n";
   std::string history_name = "history.csv", prefix = "particles", mesh_prefix = "mesh";
 
   hybrid_->initialise();
@@ -289,7 +289,9 @@ void HybridSimulation<dim>::run() {
       const auto tot = sim.hybrid_->totals();
       history << t << "," << sim.particles_->n_real() << "," << sim.solid_->n_alive() << ","
               << sim.hybrid_->log().size() << "," << tot.kinetic << "," << tot.internal << ","
-              << tot.walls << "," << sim.hybrid_->interface_work() << "\n";
+              << tot.walls << "," << sim.hybrid_->interface_work();
+      const auto vote = sim.hybrid_->stable_time_step(); // the next step's, and what sets it
+      history << "," << vote.dt << "," << vote.reason << "," << vote.where << "\n";
       const fs::path dir(sim.scene_.output_dir);
       io::write_atomically((dir / history_name).string(), history.str());
       if (sim.hybrid_->log().size() != logged) {

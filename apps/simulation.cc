@@ -67,12 +67,12 @@ void Simulation<dim>::run() {
   double pairs = 0;
   long last_frame = -1;
   // history.csv: per material, the mass-averaged velocity, at every frame (e.g. the projectile's
-  // residual velocity in the penetration scenes)
+  // residual velocity in the penetration scenes), and the stable step there with what sets it
   std::ostringstream history;
   history << "t_s";
   for (const auto& m : scene_.materials)
     for (int d = 0; d < dim; ++d) history << ",v" << "xyz"[d] << "_" << m.name << "_m_per_s";
-  history << "\n";
+  history << ",dt_s,dt_limit,dt_particle\n";
   std::string history_name = "history.csv";
   auto record = [&] {
     const auto& p = system_->particles();
@@ -85,7 +85,8 @@ void Simulation<dim>::run() {
     history << t;
     for (std::size_t k = 0; k < mass.size(); ++k)
       for (int d = 0; d < dim; ++d) history << "," << (mass[k] > 0 ? mom[k][d] / mass[k] : 0.0);
-    history << "\n";
+    const auto vote = system_->stable_time_step();
+    history << "," << vote.dt << "," << vote.reason << "," << vote.index << "\n";
     io::write_atomically((fs::path(scene_.output_dir) / history_name).string(), history.str());
   };
   std::function<void()> frame;
