@@ -153,5 +153,7 @@ int main(int argc, char** argv) {
               kernel);
   std::printf("| all | %.1f |\n| the 1.5x budget | %.1f |\n", smoothing + h_update + lists + kernel,
               budget);
+  std::printf("\nWith the pair loop at SPH's cost per step, ASPH / SPH would be %.2f.\n",
+              (1e6 * wb / nb + smoothing + h_update + lists) * na / (1e6 * wb));
   return 0;
 }
