@@ -38,6 +38,7 @@ class HybridSimulation {
   std::unique_ptr<sph::ParticleSystem<dim>> particles_;
   std::unique_ptr<coupling::Hybrid<dim>> hybrid_;
   coupling::HybridTotals<dim> initial_;
+  coupling::EnergyBooks initial_books_; ///< at the start of this run, as initial_
   io::RunSummary summary_;
 };
 

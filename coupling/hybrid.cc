@@ -557,6 +557,20 @@ void Hybrid<dim>::convert_now(const std::vector<std::size_t>& cells,
 }
 
 template <int dim>
+EnergyBooks Hybrid<dim>::energy_books() const {
+  const auto fe = solid_.totals();
+  EnergyBooks b;
+  b.mesh = fe.kinetic + fe.internal + fe.walls;
+  b.particles = particles_.totals().total();
+  b.to_mesh = work_ + heat_;
+  for (const auto& ev : log_) {
+    b.converted_out += ev.energy_before;
+    b.converted_in += ev.energy_after;
+  }
+  return b;
+}
+
+template <int dim>
 HybridTotals<dim> Hybrid<dim>::totals() const {
   const auto fe = solid_.totals();
   const auto pt = particles_.totals();

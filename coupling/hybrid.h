@@ -81,6 +81,15 @@ struct HybridVote {
   std::string where; ///< "element N" or "particle N"
 };
 
+/// Each side's energy books at one moment [J]: the mesh's total (kinetic, internal and the walls'
+/// share), the particles' total, what the interface has given the mesh (its work on the nodes and
+/// the energy it moved into the elements), and what the conversions took from the mesh and gave
+/// the particles, all since the start. Between two moments, a side's change less what it was given
+/// is that side's own energy error (HybridSimulation's summary: the two add up to the run's).
+struct EnergyBooks {
+  double mesh = 0, particles = 0, to_mesh = 0, converted_out = 0, converted_in = 0;
+};
+
 template <int dim>
 struct HybridTotals {
   double mass = 0, kinetic = 0, internal = 0;
@@ -129,6 +138,7 @@ class Hybrid {
   /// elements [J], since the start.
   double interface_work() const { return work_; }
   double interface_heat() const { return heat_; }
+  EnergyBooks energy_books() const;
 
  private:
   /// The nodes near particles as interface points, at velocity v + dt_predict a (the predicted

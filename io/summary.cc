@@ -54,6 +54,8 @@ std::string to_json(const RunSummary& s) {
                      {"elements_alive", s.elements_alive},
                      {"interface_work_J", s.interface_work_J},
                      {"interface_heat_J", s.interface_heat_J},
+                     {"energy_error_mesh_rel", s.energy_mesh_rel},
+                     {"energy_error_particles_rel", s.energy_particles_rel},
                      {"conversion_mass_rel", s.conversion_mass_rel},
                      {"conversion_momentum_rel", s.conversion_momentum_rel},
                      {"conversion_energy_rel", s.conversion_energy_rel}};

@@ -44,6 +44,10 @@ struct RunSummary {
   problems::Observables conversions_by_criterion;
   std::size_t elements_alive = 0;
   double interface_work_J = 0, interface_heat_J = 0;
+  /// Each side's energy error, relative to the start's total: the mesh's (or the particles')
+  /// change less what the interface gave it and the conversions brought it (signed; the two add
+  /// up to the run's energy error, less the conversions' own mismatch).
+  double energy_mesh_rel = 0, energy_particles_rel = 0;
   double conversion_mass_rel = 0, conversion_momentum_rel = 0, conversion_energy_rel = 0;
   /// The steps of this run (since its start or restart) by what set them; summary.json keeps the
   /// counts by limit and the five particles or elements that set the most steps.

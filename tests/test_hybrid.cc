@@ -106,6 +106,7 @@ TEST(Hybrid, MeshStrikingParticlesConservesMomentumAndEnergy) {
     coupling::Hybrid<2> hybrid(solid, particles, opt);
     hybrid.initialise();
     const auto start = hybrid.totals();
+    const auto books0 = hybrid.energy_books();
     const double scale = start.momentum_scale;
     double t = 0;
     for (long step = 1; step <= 600; ++step) {
@@ -114,6 +115,18 @@ TEST(Hybrid, MeshStrikingParticlesConservesMomentumAndEnergy) {
       hybrid.advance(dt, t, step);
     }
     const auto end = hybrid.totals();
+    // each side's books: what the mesh lost through the interface (its work and heat: 49 % of the
+    // energy with nodes, 57 % with sub-cells) the particles gained, within each side's own
+    // integration error (measured: mesh 4.7e-6 and 2.9e-6, particles 8.7e-6 and 4.1e-6)
+    const auto books = hybrid.energy_books();
+    const double given = books.to_mesh - books0.to_mesh;
+    const double mesh_error = (books.mesh - books0.mesh) - given;
+    const double particle_error = (books.particles - books0.particles) + given;
+    std::printf("given to the mesh %.4e J; errors: mesh %.3e, particles %.3e\n", given,
+                mesh_error / start.total(), particle_error / start.total());
+    EXPECT_LT(given, -0.3 * start.total());
+    EXPECT_LT(std::abs(mesh_error), 2e-5 * start.total());
+    EXPECT_LT(std::abs(particle_error), 2e-5 * start.total());
     const auto moved = particles.totals();
     std::printf("particle momentum %.4e of %.4e, interface work %.3e J, heat %.3e J, energy %.3e\n",
                 moved.momentum[0], start.momentum[0], hybrid.interface_work(),
