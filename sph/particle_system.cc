@@ -869,10 +869,18 @@ TimeStepVote ParticleSystem<dim>::stable_time_step() const {
     dt[std::size_t(i)] = best;
     why[std::size_t(i)] = kind;
   }
-  TimeStepVote vote{inf, "none", -1};
-  for (std::size_t i = 0; i < p_.n_real; ++i)
-    if (dt[i] < vote.dt) vote = {dt[i], reasons[int(why[i])], long(i)};
-  return vote;
+  // A particle with an empty list (nothing within its reach, or it within another's, inflated by
+  // the skin) interacts with nothing until the lists are rebuilt: it moves ballistically, exactly
+  // at any step, and its own CFL (say a fragment thrown off compressed, with its flat ellipse)
+  // would only hold the others back. It votes only if every particle is alone.
+  const auto& lists = search_.lists();
+  auto alone = [&](std::size_t i) { return lists.size() >= p_.n_real && lists[i].empty(); };
+  TimeStepVote vote{inf, "none", -1}, alone_vote = vote;
+  for (std::size_t i = 0; i < p_.n_real; ++i) {
+    auto& v = alone(i) ? alone_vote : vote;
+    if (dt[i] < v.dt) v = {dt[i], reasons[int(why[i])], long(i)};
+  }
+  return vote.index >= 0 ? vote : alone_vote;
 }
 
 template <int dim>

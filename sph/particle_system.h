@@ -153,7 +153,8 @@ public:
   const std::vector<std::array<double, 2>>& interface_axes() const { return iface_axes_; }
 
   /// The largest stable step: CFL on h / (c_L + viscous signal), sqrt(h / |a|), and, in
-  /// expansion, rho / |drho/dt| (each times the Courant number).
+  /// expansion, rho / |drho/dt| (each times the Courant number), over the particles with a
+  /// neighbour in their lists (those alone move ballistically; they vote only if all are alone).
   TimeStepVote stable_time_step() const;
 
   /// One leapfrog (kick–drift–kick) step; rates at the end of the step are evaluated once.

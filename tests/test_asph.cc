@@ -260,6 +260,41 @@ TEST(AsphTimeStep, FromTheSmallestOrTheMeanAxisOfH) {
   EXPECT_NEAR(dt[1] / dt[0], 2.0, 1e-12);
 }
 
+TEST(AsphTimeStep, ALoneParticleDoesNotSetTheStep) {
+  // A fragment thrown clear with a flat ellipse (axes 0.25 and 2 x 1.2 dx, ten lattice spacings
+  // away, nothing in its list): it moves ballistically and must not hold the lattice's step back;
+  // alone in a system of its own, it sets the step.
+  problems::Scene sc = asph_2d_unsmoothed(1);
+  const double dx = 1e-3;
+  set_linear_lattice(sc, 1500, 10, dx, 0);
+  const auto lattice = problems::build_particles<2>(sc);
+  auto particles = lattice;
+  const std::size_t lone = particles.size();
+  particles.resize(lone + 1);
+  particles.assign(lone, particles, 0);
+  particles.n_real = lone + 1;
+  particles.x[lone] = {-10 * dx, 0};
+  particles.H.assign(lone + 1, sph::MatD<2>(1.2 * dx * sph::MatD<2>::Identity()));
+  particles.H[lone] = 1.2 * dx * Eigen::Vector2d(0.25, 2).asDiagonal();
+  auto vote = [&](const sph::Particles<2>& p) {
+    sph::ParticleSystem<2> sys(sc.materials, sc.sph, {}, p);
+    sys.initialise();
+    return sys.stable_time_step();
+  };
+  const auto without = vote(lattice), with = vote(particles);
+  EXPECT_NE(with.index, long(lone));
+  EXPECT_EQ(with.dt, without.dt);
+  sph::Particles<2> alone;
+  alone.resize(1);
+  alone.H.resize(1);
+  alone.assign(0, particles, lone);
+  alone.n_real = 1;
+  alone.x[0] = {0, 0};
+  const auto own = vote(alone);
+  EXPECT_EQ(own.index, 0);
+  EXPECT_NEAR(own.dt / without.dt, 0.25, 1e-12) << "its step follows its own smallest axis";
+}
+
 TEST(AsphConservation, MomentumToRoundOffInACollision) {
   const auto out = test_scenes::collide(test_scenes::two_blocks(0.3, 0.0, true), 4e-6);
   EXPECT_LT(out.momentum_rel, 1e-12);
