@@ -162,12 +162,10 @@ void HybridSimulation<dim>::fill_summary(long steps, double t, double wall_s, do
   s.elements_alive = solid_->n_alive();
   s.interface_work_J = hybrid_->interface_work();
   s.interface_heat_J = hybrid_->interface_heat();
-  // each side's change less what the interface and the conversions brought it
-  const auto b = hybrid_->energy_books(), &b0 = initial_books_;
-  const double to_mesh = b.to_mesh - b0.to_mesh, scale = std::abs(initial_.total());
-  s.energy_mesh_rel = ((b.mesh - b0.mesh) - to_mesh + (b.converted_out - b0.converted_out)) / scale;
-  s.energy_particles_rel =
-      ((b.particles - b0.particles) + to_mesh - (b.converted_in - b0.converted_in)) / scale;
+  const auto side = hybrid_->energy_books().errors_since(initial_books_);
+  const double scale = std::abs(initial_.total());
+  s.energy_mesh_rel = side.mesh / scale;
+  s.energy_particles_rel = side.particles / scale;
   s.observables = measure_hybrid<dim>(scene_, *solid_, *particles_);
   s.observables.emplace_back("conversions", double(log.size()));
 }

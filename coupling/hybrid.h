@@ -85,9 +85,20 @@ struct HybridVote {
 /// share), the particles' total, what the interface has given the mesh (its work on the nodes and
 /// the energy it moved into the elements), and what the conversions took from the mesh and gave
 /// the particles, all since the start. Between two moments, a side's change less what it was given
-/// is that side's own energy error (HybridSimulation's summary: the two add up to the run's).
+/// is that side's own energy error (errors_since; the two add up to the run's error, less the
+/// conversions' own mismatch).
 struct EnergyBooks {
   double mesh = 0, particles = 0, to_mesh = 0, converted_out = 0, converted_in = 0;
+
+  struct SideErrors {
+    double mesh, particles; ///< [J], signed
+  };
+  /// Each side's energy error from `start` to these books.
+  SideErrors errors_since(const EnergyBooks& start) const {
+    const double given = to_mesh - start.to_mesh;
+    return {(mesh - start.mesh) - given + (converted_out - start.converted_out),
+            (particles - start.particles) + given - (converted_in - start.converted_in)};
+  }
 };
 
 template <int dim>

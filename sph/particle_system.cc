@@ -874,10 +874,10 @@ TimeStepVote ParticleSystem<dim>::stable_time_step() const {
   // at any step, and its own CFL (say a fragment thrown off compressed, with its flat ellipse)
   // would only hold the others back. It votes only if every particle is alone.
   const auto& lists = search_.lists();
-  auto alone = [&](std::size_t i) { return lists.size() >= p_.n_real && lists[i].empty(); };
+  const bool listed = lists.size() >= p_.n_real;
   TimeStepVote vote{inf, "none", -1}, alone_vote = vote;
   for (std::size_t i = 0; i < p_.n_real; ++i) {
-    auto& v = alone(i) ? alone_vote : vote;
+    auto& v = listed && lists[i].empty() ? alone_vote : vote;
     if (dt[i] < v.dt) v = {dt[i], reasons[int(why[i])], long(i)};
   }
   return vote.index >= 0 ? vote : alone_vote;

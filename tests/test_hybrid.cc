@@ -120,13 +120,12 @@ TEST(Hybrid, MeshStrikingParticlesConservesMomentumAndEnergy) {
     // integration error (measured: mesh 4.7e-6 and 2.9e-6, particles 8.7e-6 and 4.1e-6)
     const auto books = hybrid.energy_books();
     const double given = books.to_mesh - books0.to_mesh;
-    const double mesh_error = (books.mesh - books0.mesh) - given;
-    const double particle_error = (books.particles - books0.particles) + given;
+    const auto side = books.errors_since(books0);
     std::printf("given to the mesh %.4e J; errors: mesh %.3e, particles %.3e\n", given,
-                mesh_error / start.total(), particle_error / start.total());
+                side.mesh / start.total(), side.particles / start.total());
     EXPECT_LT(given, -0.3 * start.total());
-    EXPECT_LT(std::abs(mesh_error), 2e-5 * start.total());
-    EXPECT_LT(std::abs(particle_error), 2e-5 * start.total());
+    EXPECT_LT(std::abs(side.mesh), 2e-5 * start.total());
+    EXPECT_LT(std::abs(side.particles), 2e-5 * start.total());
     const auto moved = particles.totals();
     std::printf("particle momentum %.4e of %.4e, interface work %.3e J, heat %.3e J, energy %.3e\n",
                 moved.momentum[0], start.momentum[0], hybrid.interface_work(),
