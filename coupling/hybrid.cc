@@ -192,7 +192,7 @@ void Hybrid<dim>::update_interface(double dt_predict) {
   if (!selection_valid()) select_nodes();
   const auto& m = solid_.nodal_masses();
   double support = 0;
-  dt_predict_ = dt_predict;
+  node_v_ = solid_.predicted_velocities(dt_predict);
   point_v_.clear();
   point_jinv_.clear();
   if (opt_.interface == InterfacePoints::nodes) {
@@ -203,7 +203,7 @@ void Hybrid<dim>::update_interface(double dt_predict) {
       const std::size_t k = std::size_t(iface_nodes_[j]);
       const auto st = solid_.node_state(k);
       points.x[j] = solid_.positions()[k];
-      points.v[j] = solid_.velocities()[k] + dt_predict * solid_.accelerations()[k];
+      points.v[j] = node_v_[k];
       points.m[j] = m[k];
       points.rho[j] = st.rho;
       points.p[j] = st.p;
@@ -239,19 +239,17 @@ void Hybrid<dim>::update_interface(double dt_predict) {
           points.x[j] = fem::Vec<dim>::Zero();
           for (const int k : solid_.cell_nodes(c))
             points.x[j] += solid_.positions()[std::size_t(k)] / nn;
-          points.v[j] = at_point(j, solid_.velocities());
           points.m[j] = solid_.cell_mass(c);
           points.s[j] = solid_.mean_deviatoric_stress(c);
           point_jinv_.push_back(jacobian(solid_, c, reference_point<dim>(nq)).inverse());
         } else {
           const auto& sc = cells[std::size_t(q)];
           points.x[j] = sc.x;
-          points.v[j] = sc.v;
           points.m[j] = solid_.cell_mass(c) * sc.volume / volume;
           points.s[j] = solid_.qp_history(c, q).s;
           point_jinv_.push_back(sc.J.inverse());
         }
-        points.v[j] += dt_predict * at_point(j, solid_.accelerations());
+        points.v[j] = at_point(j, node_v_);
         points.rho[j] = solid_.density(c);
         points.p[j] = solid_.pressure(c);
         points.c[j] = solid_.sound_speed(c);
@@ -337,8 +335,6 @@ void Hybrid<dim>::apply_reactions() {
   update_neighbours();
   constexpr int nn = fem::Solid<dim>::nodes_per_cell;
   const auto& px = particles_.particles().x;
-  const auto& v = solid_.velocities();
-  const auto& acc = solid_.accelerations();
   for (std::size_t j = 0; j < iface_nodes_.size(); ++j)
     power_[std::size_t(iface_nodes_[j] / point_stride)] += pw[j];
   for (const auto& pair : particles_.interface_pairs()) {
@@ -377,7 +373,7 @@ void Hybrid<dim>::apply_reactions() {
       const double w = shape<dim>(xi, a);
       const std::size_t k = std::size_t(nodes[std::size_t(a)]);
       forces[k] += w * pair.force;
-      v_there += w * (v[k] + dt_predict_ * acc[k]);
+      v_there += w * node_v_[k];
     }
     power_[c] += pair.force.dot(point_v_[j] - v_there);
   }

@@ -200,10 +200,11 @@ class Hybrid {
   std::vector<double> power_;
   std::vector<fem::Vec<dim>> forces_; ///< on each interface point, from the last evaluation [N]
   /// Sub-cells: each point's inverse Jacobian of its element's reference map and its velocity as
-  /// the particles saw it; the prediction time of the last interface update.
+  /// the particles saw it.
   std::vector<fem::Vec<dim>> point_v_;
   std::vector<Eigen::Matrix<double, dim, dim>> point_jinv_;
-  double dt_predict_ = 0;
+  /// The nodes' velocities the last interface update predicted (Solid::predicted_velocities).
+  std::vector<fem::Vec<dim>> node_v_;
   std::vector<std::array<int, 2 * dim>> neighbours_;
   std::size_t neighbours_at_ = 0; ///< the conversion count they were found for
   std::vector<ConversionEvent> log_;

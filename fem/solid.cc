@@ -156,10 +156,11 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
   on_wall_.assign(walls_.size() * x_.size(), 0);
   double size = 0;
   for (const auto& x : x_) size = std::max(size, (x - x_.front()).norm());
+  wall_tolerance_ = 1e-9 * size;
   for (std::size_t iw = 0; iw < walls_.size(); ++iw)
     if (walls_[iw].symmetry)
       for (std::size_t k = 0; k < x_.size(); ++k)
-        if ((x_[k] - walls_[iw].point).dot(walls_[iw].normal) <= 1e-9 * size)
+        if ((x_[k] - walls_[iw].point).dot(walls_[iw].normal) <= wall_tolerance_)
           on_wall_[iw * x_.size() + k] = 1;
   node_cells_.assign(x_.size(), {});
 
@@ -472,6 +473,23 @@ void Solid<dim>::apply_walls(double dt) {
       wall_energy_ += 0.5 * m_[k] * (q - v_[k]).dot(q + v_[k] - dt * a_[k]);
     }
   }
+}
+
+template <int dim>
+std::vector<Vec<dim>> Solid<dim>::predicted_velocities(double dt) const {
+  const std::size_t n = x_.size();
+  std::vector<Vec<dim>> out(n);
+  for (std::size_t k = 0; k < n; ++k)
+    out[k] = v_[k] + dt * a_[k];
+  for (std::size_t iw = 0; iw < walls_.size(); ++iw) {
+    const Wall<dim>& w = walls_[iw];
+    for (std::size_t k = 0; k < n; ++k) {
+      const double vn = out[k].dot(w.normal);
+      if (on_wall_[iw * n + k] || (vn < 0 && (x_[k] - w.point).dot(w.normal) <= wall_tolerance_))
+        out[k] -= vn * w.normal;
+    }
+  }
+  return out;
 }
 
 template <int dim>

@@ -167,6 +167,11 @@ class Solid {
   const std::vector<Vec<dim>>& positions() const { return x_; }
   const std::vector<Vec<dim>>& velocities() const { return v_; }
   const std::vector<Vec<dim>>& accelerations() const { return a_; }
+  /// Each node's velocity dt on, v + dt a, as the walls leave it: without its normal component on
+  /// a symmetry plane that holds it, without the component into a wall it lies on. (Between the
+  /// kicks, v + dt/2 a is the end-of-step velocity the leapfrog predicts; on a wall the next step
+  /// takes that normal component away again, so the node never moves with it.)
+  std::vector<Vec<dim>> predicted_velocities(double dt) const;
   const std::vector<double>& nodal_masses() const { return m_; }
   const std::array<int, nodes_per_cell>& cell_nodes(std::size_t c) const { return cell_nodes_[c]; }
   const QuadraturePointHistory& qp_history(std::size_t c, int q) const { return history(c, q); }
@@ -295,6 +300,7 @@ class Solid {
   long steps_ = 0;
   double wall_energy_ = 0; ///< FemTotals::walls, summed in apply_walls
   std::vector<int> on_wall_; ///< per wall, per node: reached that symmetry plane, held on it
+  double wall_tolerance_ = 0; ///< a node this close to a wall's plane lies on it (1e-9 of the mesh)
 };
 
 } // namespace fem

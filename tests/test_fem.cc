@@ -350,13 +350,14 @@ TEST(FemSolid, CopperPistonElasticPrecursorAndHel) {
 
 namespace {
 /// A 1 cm elastic block of 4 x 4 elements on a wall at y = 0 (its bottom row on it), sliding at
-/// 50 m/s along it and moving onto it at 10 m/s.
-std::unique_ptr<fem::Solid<2>> sliding_block(const fem::Wall<2>& wall) {
+/// 50 m/s along it and moving onto it at 10 m/s (or at `velocity`).
+std::unique_ptr<fem::Solid<2>> sliding_block(const fem::Wall<2>& wall,
+                                             const fem::Vec<2>& velocity = fem::Vec<2>(50, -10)) {
   auto solid = std::make_unique<fem::Solid<2>>(std::vector<materials::Material>{elastic(7850, 4600, 80e9)},
                                                fem::FemOptions{}, std::vector<fem::Wall<2>>{wall});
   dealii::GridGenerator::subdivided_hyper_rectangle(solid->triangulation(), {4, 4}, dealii::Point<2>(0, 0),
                                                     dealii::Point<2>(0.01, 0.01));
-  solid->setup({{0, fem::Vec<2>(50, -10), 0.0}});
+  solid->setup({{0, velocity, 0.0}});
   solid->initialise();
   return solid;
 }
@@ -429,4 +430,23 @@ TEST(FemSolid, SymmetryPlaneHoldsTheNodesThatReachItAndAnAnvilLetsThemGo) {
       EXPECT_LT(p[1] / p0[1], -0.5);     // and flies off upwards
     }
   }
+}
+
+TEST(FemSolid, PredictedVelocitiesMoveAlongTheWallsNotThroughThem) {
+  // The velocities the coupling shows the particles for the end of a step, v + dt a, as the walls
+  // will leave them: a node held on a symmetry plane moves along it either way, a node on an
+  // anvil keeps a velocity off it but not into it, every other node is v + dt a as it is. (The
+  // unstressed block has a = 0 at the start, so the prediction is its velocity.)
+  for (const bool symmetry : {false, true})
+    for (const double vy : {-10.0, 10.0}) {
+      const auto block =
+          sliding_block({fem::Vec<2>(0, 0), fem::Vec<2>(0, 1), 0.0, symmetry}, fem::Vec<2>(50, vy));
+      const auto v = block->predicted_velocities(1e-7);
+      for (std::size_t k = 0; k < block->n_nodes(); ++k) {
+        const bool on_wall = block->positions()[k][1] == 0;
+        const double expected_vy = on_wall && (symmetry || vy < 0) ? 0.0 : vy;
+        EXPECT_EQ(v[k][0], 50.0) << "node " << k;
+        EXPECT_EQ(v[k][1], expected_vy) << "node " << k << (symmetry ? ", symmetry" : ", anvil");
+      }
+    }
 }

@@ -107,12 +107,18 @@ TEST(TaylorPlate, FemShapeWithinTheIssueBounds) {
 TEST(TaylorPlate, HybridShapeWithinTheIssueBounds) {
   // the FE plate converting into ASPH particles near the impact face: the issue's bounds
   // [2.00, 2.25] x [1.45, 1.85] cm (EPIC-2 2.11 x 1.70); measured 2.091 x 1.728 cm. Energy, the
-  // walls' share on the books: measured 8.0e-5, asserted 2e-4 (with the mesh nodes' G in the
-  // particles' G field it was 6.8e-4, README); mass to the round-off of the conversions.
+  // walls' share on the books: measured 1.3e-4 (the mesh's own, at the wall), asserted 2e-4 (with
+  // the mesh nodes' G in the particles' G field it was 6.8e-4, README); mass to the round-off of
+  // the conversions.
   const auto s = summary("taylor_plate_hybrid");
   expect_taylor_plate(s, 0.0185, 2e-4, 1e-12);
   expect_wall_took_the_bottom_row(s);
   const auto& k = s["coupling"];
+  // the particles' side of the books (their energy change less what the interface gave the mesh
+  // and what the conversions gave them): measured -8.1e-6 of the initial energy. With the wall
+  // nodes shown to the particles moving into the symmetry plane at dt/2 a (the prediction the
+  // next step's walls take back) it was -2.2e-4, and first order in the step (README).
+  EXPECT_LT(std::abs(k["energy_error_particles_rel"].get<double>()), 5e-5);
   const long conversions = k["conversions"];
   std::printf("%ld conversions, %ld elements left, %zu particles\n", conversions,
               k["elements_alive"].get<long>(), s["run"]["particles"].get<std::size_t>());
