@@ -167,7 +167,7 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
   const std::size_t n = tria_.n_active_cells();
   cell_nodes_.resize(n);
   part_.resize(n);
-  for (auto* v : {&mass_, &volume_, &rho_, &e_, &p_, &c_, &jac_ratio_, &dt_cell_, &dt_cell0_})
+  for (auto* v : {&mass_, &volume_, &rho_, &e_, &p_, &c_, &q_, &jac_ratio_, &dt_cell_, &dt_cell0_})
     v->assign(n, 0.0);
   cell_force_.resize(n);
   f_int_.assign(x_.size(), Vec<dim>::Zero());
@@ -311,7 +311,11 @@ void Solid<dim>::compute_forces(double dt) {
         dev_power += 0.5 * ((s_old + h.s).cwiseProduct(D)).sum() * dV[q];
       }
 
-    // element: bulk viscosity, energy (trapezoidal in p, one predictor), EOS
+    // element: bulk viscosity, energy (trapezoidal in p and in q, one predictor), EOS. The forces
+    // at the step's start carried p0 + q0 and those at its end carry p + q_visc: the leapfrog's
+    // work on the nodes over the step is their mean times dV, so that is what the element is given.
+    // (q_visc dV alone, q taken once per step, falls short or over by q dt^2 V''/2 a step: an error
+    // of first order in the step, where q switches on and off in a shock.)
     double q_visc = 0;
     if (div < 0 && dt > 0)
       q_visc = rho * l *
@@ -320,10 +324,10 @@ void Solid<dim>::compute_forces(double dt) {
       double e = e_[c];
       if (dt > 0) {
         const double dvol = volume - volume_[c];
-        const double e0 = e_[c], p0 = p_[c];
-        const double e_pred = e0 + (dev_power * dt - (p0 + q_visc) * dvol) / mass_[c];
+        const double e0 = e_[c], p0 = p_[c], q_mean = 0.5 * (q_[c] + q_visc);
+        const double e_pred = e0 + (dev_power * dt - (p0 + q_mean) * dvol) / mass_[c];
         const double p_pred = mat.eos->evaluate(rho, e_pred).p;
-        e = e0 + (dev_power * dt - (0.5 * (p0 + p_pred) + q_visc) * dvol) / mass_[c];
+        e = e0 + (dev_power * dt - (0.5 * (p0 + p_pred) + q_mean) * dvol) / mass_[c];
       }
       const auto st = mat.eos->evaluate(rho, e);
       e_[c] = e;
@@ -335,6 +339,7 @@ void Solid<dim>::compute_forces(double dt) {
     }
     volume_[c] = volume;
     rho_[c] = rho;
+    q_[c] = q_visc;
     jac_ratio_[c] = det_lo / det_hi;
     const double c_l = std::sqrt(c_[c] * c_[c] + 4.0 * G / (3.0 * rho));
     const double qv =
@@ -687,9 +692,9 @@ void Solid<dim>::remove_element(std::size_t c) {
 
 template <int dim>
 FemSnapshot<dim> Solid<dim>::snapshot() const {
-  FemSnapshot<dim> s{x_,         v_,       a_,        v_mid_, volume_, rho_, e_,     p_,
-                     c_,         jac_ratio_, dt_cell_, dt_cell0_, {},    {},   {},     m_,
-                     alive_,     f_ext_,     steps_,   wall_energy_, on_wall_, {}};
+  FemSnapshot<dim> s{x_,     v_,         a_,       v_mid_,       volume_,  rho_, e_, p_,
+                     c_,     jac_ratio_, dt_cell_, dt_cell0_,    {},       {},   {}, m_,
+                     alive_, f_ext_,     steps_,   wall_energy_, on_wall_, {},   q_};
   for (const auto* h : qp_) {
     s.qp_s.push_back(h->s);
     s.qp_eps_p.push_back(h->eps_p);
@@ -712,7 +717,8 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   for (const auto* v : {&s.x, &s.v, &s.a})
     check(v->size(), nn, "node values");
   if (!s.v_mid.empty()) check(s.v_mid.size(), nn, "node values");
-  for (const auto* v : {&s.volume, &s.rho, &s.e, &s.p, &s.c, &s.jac_ratio, &s.dt_cell, &s.dt_cell0})
+  for (const auto* v :
+       {&s.volume, &s.rho, &s.e, &s.p, &s.c, &s.q, &s.jac_ratio, &s.dt_cell, &s.dt_cell0})
     check(v->size(), nc, "element values");
   check(s.qp_s.size(), nq, "Gauss-point values");
   check(s.qp_eps_p.size(), nq, "Gauss-point values");
@@ -752,6 +758,7 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   e_ = s.e;
   p_ = s.p;
   c_ = s.c;
+  q_ = s.q;
   jac_ratio_ = s.jac_ratio;
   dt_cell_ = s.dt_cell;
   dt_cell0_ = s.dt_cell0;

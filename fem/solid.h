@@ -108,6 +108,7 @@ struct FemSnapshot {
   double wall_energy = 0; ///< FemTotals::walls
   std::vector<int> on_wall; ///< per wall, per node: held on that symmetry plane (1) or not (0)
   std::vector<int> cell_nodes; ///< each element's nodes in turn: a restart's mesh must be this one
+  std::vector<double> q;       ///< each element's bulk viscosity in the present forces [Pa]
 };
 
 template <int dim>
@@ -282,6 +283,8 @@ class Solid {
   std::vector<std::array<int, nodes_per_cell>> cell_nodes_;
   std::vector<int> part_;
   std::vector<double> mass_, volume_, rho_, e_, p_, c_, jac_ratio_;
+  std::vector<double>
+      q_; ///< each element's bulk viscosity in the present forces (energy: q's trapezoid)
   std::vector<double> dt_cell_, dt_cell0_;
   /// sqrt(smallest lumped mass share / the mean share) of each element: its stable step shrinks
   /// by this where the initial shape gives its nodes unequal masses

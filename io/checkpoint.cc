@@ -367,7 +367,7 @@ Checkpoint<dim> read_checkpoint(const std::string& path) {
 }
 
 namespace {
-constexpr const char* fem_format_name = "impact-fem-checkpoint-4";
+constexpr const char* fem_format_name = "impact-fem-checkpoint-5";
 
 /// The datasets of an FE snapshot, by name, for writing and reading alike.
 template <int dim, class Visit>
@@ -381,6 +381,7 @@ void fem_fields(fem::FemSnapshot<dim>& s, Visit&& visit) {
   visit("elements/e", s.e);
   visit("elements/p", s.p);
   visit("elements/c", s.c);
+  visit("elements/q", s.q);
   visit("elements/jacobian_ratio", s.jac_ratio);
   visit("elements/dt", s.dt_cell);
   visit("elements/dt0", s.dt_cell0);
@@ -430,7 +431,7 @@ FemCheckpoint<dim> read_fem_checkpoint(const std::string& path) {
 
 namespace {
 
-constexpr const char* hybrid_format_name = "impact-hybrid-checkpoint-5";
+constexpr const char* hybrid_format_name = "impact-hybrid-checkpoint-6";
 const std::vector<std::string> criteria{"inverted", "plastic strain", "jacobian ratio", "time step",
                                         "at start"};
 using EventRow = Eigen::Matrix<double, 17, 1>;

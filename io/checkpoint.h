@@ -64,7 +64,7 @@ Checkpoint<dim> read_checkpoint(const std::string& path);
 
 /// The same for an FE run: groups `nodes/` (with `on_wall`, which nodes each symmetry-plane wall
 /// holds), `elements/`, `gauss_points/`, the energy the walls took as attribute `wall_energy_J`
-/// (format "impact-fem-checkpoint-4").
+/// (format "impact-fem-checkpoint-5").
 template <int dim>
 struct FemCheckpoint {
   std::string scene, method;
@@ -81,7 +81,7 @@ FemCheckpoint<dim> read_fem_checkpoint(const std::string& path);
 
 /// A hybrid run: the particle groups as in a particle checkpoint, the mesh's as in an FE one
 /// with "mesh_" before each name, and `coupling/`, with the interface points' kind (format
-/// "impact-hybrid-checkpoint-5").
+/// "impact-hybrid-checkpoint-6").
 template <int dim>
 struct HybridCheckpoint {
   std::string scene, method;
