@@ -283,8 +283,7 @@ class Solid {
   std::vector<std::array<int, nodes_per_cell>> cell_nodes_;
   std::vector<int> part_;
   std::vector<double> mass_, volume_, rho_, e_, p_, c_, jac_ratio_;
-  std::vector<double>
-      q_; ///< each element's bulk viscosity in the present forces (energy: q's trapezoid)
+  std::vector<double> q_; ///< each element's bulk viscosity in the present forces [Pa]
   std::vector<double> dt_cell_, dt_cell0_;
   /// sqrt(smallest lumped mass share / the mean share) of each element: its stable step shrinks
   /// by this where the initial shape gives its nodes unequal masses
