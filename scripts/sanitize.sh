@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# @file scripts/sanitize.sh
+# @brief Builds the code with AddressSanitizer and UndefinedBehaviorSanitizer and runs tests and
+#        short scenes under them: any out-of-bounds access, use after free, signed overflow,
+#        misaligned load or bad shift stops the run with a report.
+# usage: bash scripts/sanitize.sh [BUILD_DIR [LABELS]]   (after scripts/setup.sh)
+# BUILD_DIR: default build-sanitize. LABELS: a ctest label regex, default "unit"; "all" runs every
+# test (the regression and verification runs take hours under the sanitizers). Not part of the
+# README's test command: the build takes about 15 min on 2 cores and the unit tests 10 min.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build-sanitize}
+labels=${2:-unit}
+flags="-fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="-O1 $flags" \
+  -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" >/dev/null
+cmake --build "$build" -j2
+# MPI and Trilinos keep allocations to the end of the process: leaks are not reported
+export ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+if [ "$labels" = all ]; then
+  ctest --test-dir "$build" --output-on-failure -j2 --timeout 7200
+else
+  ctest --test-dir "$build" --output-on-failure -j2 --timeout 1800 -L "$labels"
+fi
+# every shipped scene for its first microsecond (3 min), the hybrid Taylor plate to 12 us, past
+# its first conversions (the penetration converts from 0.2 us on)
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+for prm in problems/*/*.prm; do
+  name=$(basename "$(dirname "$prm")")_$(basename "$prm" .prm)
+  end=1e-6
+  [ "$prm" = problems/taylor_plate/hybrid.prm ] && end=1.2e-5
+  echo "sanitize: $prm to $end s"
+  "$build"/impact run "$prm" --quiet --output "$out/$name" --set "Time/End time=$end" \
+    --set "Output/Write frames=false"
+done
+echo "sanitize: no reports"
