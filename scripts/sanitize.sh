@@ -23,7 +23,7 @@ else
   ctest --test-dir "$build" --output-on-failure -j2 --timeout 1800 -L "$labels"
 fi
 # every shipped scene for its first microsecond (3 min), the hybrid Taylor plate to 12 us, past
-# its first conversions (the penetration converts from 0.2 us on)
+# its first conversions (the penetration converts from 0.2 us on), frames off
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 for prm in problems/*/*.prm; do
@@ -34,4 +34,10 @@ for prm in problems/*/*.prm; do
   "$build"/impact run "$prm" --quiet --output "$out/$name" --set "Time/End time=$end" \
     --set "Output/Write frames=false"
 done
+# the frame writers (VTP particles, VTU mesh) and a restart from the checkpoint
+echo "sanitize: problems/taylor_plate/hybrid.prm with frames, and its restart"
+"$build"/impact run problems/taylor_plate/hybrid.prm --quiet --output "$out/frames" \
+  --set "Time/End time=1.2e-5" --set "Output/Frame interval=400"
+"$build"/impact run problems/taylor_plate/hybrid.prm --quiet --output "$out/restart" \
+  --restart "$out/frames/checkpoint.h5" --set "Time/End time=1.6e-5"
 echo "sanitize: no reports"
