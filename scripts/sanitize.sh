@@ -5,8 +5,8 @@
 #        misaligned load or bad shift stops the run with a report.
 # usage: bash scripts/sanitize.sh [BUILD_DIR [LABELS]]   (after scripts/setup.sh)
 # BUILD_DIR: default build-sanitize. LABELS: a ctest label regex, default "unit"; "all" runs every
-# test (the regression and verification runs take hours under the sanitizers). Not part of the
-# README's test command: the build takes about 15 min on 2 cores and the unit tests 10 min.
+# test. Not part of the README's test command: on 2 cores the build takes 13 min, the unit tests
+# 10 min, the stability and verification tests 32 min (the regression runs were not timed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build-sanitize}
@@ -17,11 +17,8 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="-O1 
 cmake --build "$build" -j2
 # MPI and Trilinos keep allocations to the end of the process: leaks are not reported
 export ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-if [ "$labels" = all ]; then
-  ctest --test-dir "$build" --output-on-failure -j2 --timeout 7200
-else
-  ctest --test-dir "$build" --output-on-failure -j2 --timeout 1800 -L "$labels"
-fi
+[ "$labels" = all ] && labels=.
+ctest --test-dir "$build" --output-on-failure -j2 --timeout 7200 -L "$labels"
 # every shipped scene for its first microsecond (3 min), the hybrid Taylor plate to 12 us, past
 # its first conversions (the penetration converts from 0.2 us on), frames off
 out=$(mktemp -d)
