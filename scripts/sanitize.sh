@@ -19,20 +19,19 @@ cmake --build "$build" -j2
 export ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 [ "$labels" = all ] && labels=.
 ctest --test-dir "$build" --output-on-failure -j2 --timeout 7200 -L "$labels"
-# every shipped scene for its first microsecond (3 min), the hybrid Taylor plate to 12 us, past
-# its first conversions (the penetration converts from 0.2 us on), frames off
+# every shipped scene for its first microsecond, frames off (3 min; the penetration converts
+# from 0.2 us on)
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 for prm in problems/*/*.prm; do
   name=$(basename "$(dirname "$prm")")_$(basename "$prm" .prm)
-  end=1e-6
-  [ "$prm" = problems/taylor_plate/hybrid.prm ] && end=1.2e-5
-  echo "sanitize: $prm to $end s"
-  "$build"/impact run "$prm" --quiet --output "$out/$name" --set "Time/End time=$end" \
+  echo "sanitize: $prm"
+  "$build"/impact run "$prm" --quiet --output "$out/$name" --set "Time/End time=1e-6" \
     --set "Output/Write frames=false"
 done
-# the frame writers (VTP particles, VTU mesh) and a restart from the checkpoint
-echo "sanitize: problems/taylor_plate/hybrid.prm with frames, and its restart"
+# the hybrid Taylor plate to 12 us, past its first conversions, with the frame writers (VTP
+# particles, VTU mesh), then a restart from its checkpoint
+echo "sanitize: problems/taylor_plate/hybrid.prm to 12 us with frames, and its restart"
 "$build"/impact run problems/taylor_plate/hybrid.prm --quiet --output "$out/frames" \
   --set "Time/End time=1.2e-5" --set "Output/Frame interval=400"
 "$build"/impact run problems/taylor_plate/hybrid.prm --quiet --output "$out/restart" \
