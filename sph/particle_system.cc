@@ -174,6 +174,16 @@ void ParticleSystem<dim>::bound_scalar_h(std::size_t i) {
 }
 
 template <int dim>
+void ParticleSystem<dim>::floor_capped_density(std::size_t i) {
+  if (!opt_.asph || opt_.summation_density) return;
+  if (h_lo_[i] < (1 - 1e-12) * opt_.limits.max_factor * p_.h[i]) return;
+  // H held at its largest in every direction: as for the scalar h (bound_scalar_h), the
+  // continuity density stops at the particle's own kernel share m |det G| W(0)
+  p_.rho[i] = std::max(p_.rho[i], p_.m[i] * CubicSpline<dim>::sigma() * CubicSpline<dim>::f(0) /
+                                      std::abs(p_.H[i].determinant()));
+}
+
+template <int dim>
 double ParticleSystem<dim>::reach_length(std::size_t i) const {
   return opt_.asph ? h_hi_[i] : p_.h[i];
 }
@@ -795,6 +805,7 @@ void ParticleSystem<dim>::begin_step(double dt) {
     p_.h[i] += hdt * r_.dh[i];
     p_.s[i] += hdt * r_.ds[i];
     bound_scalar_h(i);
+    floor_capped_density(i);
     return_to_yield(i, false);
   }
   times_.integrate +=
@@ -826,6 +837,7 @@ void ParticleSystem<dim>::end_step(double dt) {
     if (asph) {
       p_.H[i] = H_half_[i] + hdt * r_.dH[i];
       limit_tensor(i);
+      floor_capped_density(i);
     }
   }
   times_.integrate +=

@@ -113,6 +113,25 @@ TEST(Stability, GasExpandingIntoVacuum) {
   EXPECT_GT(m.pair_floor, 0.5);
 }
 
+TEST(Stability, GasExpandingIntoVacuumWithAsph) {
+  // The same square with the tensor kernel. H follows the velocity gradient (dG/dt = -G L), the
+  // continuity density the neighbours' masses; once H is held at its largest axes (10 h0) in
+  // every direction it can follow no further, and without a floor the corner particles'
+  // continuity density fell on to 1.3e-162 while their neighbours left: the run stopped at
+  // t = 1.69 on a non-finite energy, after 1149 steps. With the floor at the particle's own
+  // kernel share m |det G| W(0), as for the scalar h, it completes: 188 steps, the front at
+  // 3.2e-3 as with SPH, energy 2.5e-4.
+  const auto m =
+      run_sph(scene_of("problems/stability/gas_expansion.prm", {"Method=asph", "Variant=asph"}));
+  EXPECT_EQ(m.summary.status, "completed");
+  EXPECT_GT(m.rho_min, 1e-3);
+  EXPECT_LT(m.rho_min, 0.01);
+  EXPECT_LT(m.rho_median, 0.1);
+  EXPECT_LT(m.summary.energy_rel, 1e-3);
+  EXPECT_LT(m.summary.momentum_rel, 1e-12);
+  EXPECT_GT(m.pair_floor, 0.5);
+}
+
 TEST(Stability, ElasticBodyBreathingForThousandsOfPeriods) {
   // period 2 L / c_L ~ 3.6 us: 8 ms is over 2000 periods. It starts at rest with e = 0, so the
   // energy is measured against the strain energy of its 1 % compression, K eps^2 / 2 x area.
