@@ -176,9 +176,15 @@ void ParticleSystem<dim>::bound_scalar_h(std::size_t i) {
 template <int dim>
 void ParticleSystem<dim>::floor_capped_density(std::size_t i) {
   if (!opt_.asph || opt_.summation_density) return;
-  if (h_lo_[i] < (1 - 1e-12) * opt_.limits.max_factor * p_.h[i]) return;
-  // H held at its largest in every direction: as for the scalar h (bound_scalar_h), the
-  // continuity density stops at the particle's own kernel share m |det G| W(0)
+  // A summation density is never below the particle's own kernel share m |det G| W(0), the
+  // continuity density is held there too. H that evolves with the velocity gradient keeps
+  // |det G| in step with the density, so the floor sits near a third of it (2D, h = 1.2 dx) and
+  // only a particle whose neighbours recede faster than its H can follow reaches it; H at its
+  // largest in every direction can follow no further (as the scalar h at its bound,
+  // bound_scalar_h). The ideal-H blend sets H from the neighbours' spacing, not the density, and
+  // a floor tied to it would add mass where the spacing is tighter than m / rho: there the floor
+  // holds only at the cap.
+  if (opt_.ideal_h && h_lo_[i] < (1 - 1e-12) * opt_.limits.max_factor * p_.h[i]) return;
   p_.rho[i] = std::max(p_.rho[i], p_.m[i] * CubicSpline<dim>::sigma() * CubicSpline<dim>::f(0) /
                                       std::abs(p_.H[i].determinant()));
 }

@@ -237,8 +237,9 @@ private:
   /// Scalar variable h of real particle i within the limits of H's eigenvalues (opt_.limits, in
   /// units of h_over_dx (m / rho0)^(1/dim)); at the largest, a continuity density floor.
   void bound_scalar_h(std::size_t i);
-  /// ASPH with a continuity density, H at its largest eigenvalue limit in every direction:
-  /// rho_i at least its own kernel share m_i |det G_i| W(0) (bound_scalar_h's floor for H).
+  /// ASPH with a continuity density: rho_i at least its own kernel share m_i |det G_i| W(0)
+  /// (bound_scalar_h's floor for H); with the ideal-H blend only once H is at its largest
+  /// eigenvalue limit in every direction.
   void floor_capped_density(std::size_t i);
   /// The bounds bound_scalar_h holds h in, for the real particles from `first` on (they follow
   /// from the mass and the material alone: set when particles are made or restored).

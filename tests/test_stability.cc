@@ -84,6 +84,8 @@ TEST(Stability, ImpactAt12KmPerSecondIntoTheHotExpandedRegime) {
   // branch's A mu + B mu^2 pulls -10 GPa on particles at 1/300 of rho0; without the h bound the
   // density-rate step collapsed at 1.6 us. Measured: 1049 steps, energy 4.3e-5; at 1 us 13
   // particles are past E_cv (up to 21.7 MJ/kg), at 10 us 727 expanded ones are past E_iv.
+  // (The penetration scenes set the same cut-offs; they are named here so that the test keeps
+  // them whatever the scene file says.)
   const std::vector<std::string> expanded = {
       "Material 1/Tillotson/Cut-off density ratio=0.8", "Material 2/Tillotson/Cut-off density ratio=0.8",
       "Material 1/Failure density ratio=0.5", "Material 2/Failure density ratio=0.5"};
