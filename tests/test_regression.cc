@@ -175,7 +175,7 @@ static void expect_penetration(const nlohmann::json& s) {
   // the projectile went through and slowed down
   EXPECT_GT(o["projectile_residual_velocity_m_per_s"].get<double>(), 1000.0);
   EXPECT_LT(o["projectile_residual_velocity_m_per_s"].get<double>(), 6180.0);
-  // no walls: momentum to round-off; energy: SPH measured 9e-5, ASPH 7.5e-5, hybrid 7.0e-5;
+  // no walls: momentum to round-off; energy: SPH measured 9.8e-5, ASPH 7.9e-5, hybrid 5.6e-5;
   // bound 1e-3
   EXPECT_LT(s["conservation"]["momentum_rel"].get<double>(), 1e-12);
   EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), 1e-3);
@@ -186,8 +186,8 @@ TEST(PlatePenetration, SphCraterAndDebrisWithinTable3) {
 }
 
 TEST(PlatePenetration, AsphCraterAndDebrisWithinTable3) {
-  // the paper's lattice (the coarse one's crater, 4.1 cm, is not yet settled: README); measured
-  // 3.65 cm, L/W 1.48, energy 7.5e-5
+  // the paper's lattice (the coarse one's crater, 4.35 cm, is not yet settled: README); measured
+  // 3.67 cm, L/W 1.33, energy 7.9e-5
   expect_penetration(summary("plate_penetration_asph"));
 }
 
@@ -203,7 +203,7 @@ TEST(PlatePenetration, HybridCraterAndDebrisWithinTable3) {
   EXPECT_LT(k["conversion_mass_rel"].get<double>(), 1e-12);
   EXPECT_LT(k["conversion_momentum_rel"].get<double>(), 1e-12);
   EXPECT_LT(k["conversion_energy_rel"].get<double>(), 1e-12);
-  // the elements convert before the shock crushes them: measured 7.0e-5 (2.7e-4 when they
+  // the elements convert before the shock crushes them: measured 5.6e-5 (1.8e-4 when they
   // convert at 0.6 of their initial step instead of 0.8: README, the conversion sweep)
   EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), 2e-4);
 }
