@@ -134,6 +134,23 @@ TEST(Stability, GasExpandingIntoVacuumWithAsph) {
   EXPECT_GT(m.pair_floor, 0.5);
 }
 
+TEST(Stability, AsphDebrisWhoseNeighboursRecedeFasterThanItsTensor) {
+  // The coarse ASPH penetration (Tillotson cut-offs, 250 x 10 plate) to 3 us. The standard
+  // continuity sum lowers a stretched particle's density at rho_j / rho_i times the rate at which
+  // H (from the velocity gradient) follows: one debris particle's density fell from 586 to
+  // 0.015 kg/m^3 in about 100 steps while its neighbours kept 900-2300 and its axes grew by 10 %,
+  // and with the floor m |det G| W(0) held only at H's cap the run stopped at step 384, 2.36 us:
+  // the density-rate step of particle 2906 fell below the floor. The floor on every particle
+  // whose H evolves takes it through: 466 steps, energy 8.6e-6, smallest pair distance 0.29 dx.
+  const auto m =
+      run_sph(scene_of("problems/plate_penetration/asph_coarse.prm", {"Time/End time=3e-6"}));
+  EXPECT_EQ(m.summary.status, "completed");
+  EXPECT_NEAR(m.summary.end_time, 3e-6, 1e-12);
+  EXPECT_LT(m.summary.energy_rel, 1e-3);
+  EXPECT_LT(m.summary.momentum_rel, 1e-12);
+  EXPECT_GT(m.pair_floor, 0.05);
+}
+
 TEST(Stability, ElasticBodyBreathingForThousandsOfPeriods) {
   // period 2 L / c_L ~ 3.6 us: 8 ms is over 2000 periods. It starts at rest with e = 0, so the
   // energy is measured against the strain energy of its 1 % compression, K eps^2 / 2 x area.
