@@ -174,7 +174,7 @@ void ParticleSystem<dim>::bound_scalar_h(std::size_t i) {
 }
 
 template <int dim>
-void ParticleSystem<dim>::floor_capped_density(std::size_t i) {
+void ParticleSystem<dim>::floor_asph_density(std::size_t i) {
   if (!opt_.asph || opt_.summation_density) return;
   // A summation density is never below the particle's own kernel share m |det G| W(0), the
   // continuity density is held there too. H that evolves with the velocity gradient keeps
@@ -811,7 +811,7 @@ void ParticleSystem<dim>::begin_step(double dt) {
     p_.h[i] += hdt * r_.dh[i];
     p_.s[i] += hdt * r_.ds[i];
     bound_scalar_h(i);
-    floor_capped_density(i);
+    floor_asph_density(i);
     return_to_yield(i, false);
   }
   times_.integrate +=
@@ -843,7 +843,7 @@ void ParticleSystem<dim>::end_step(double dt) {
     if (asph) {
       p_.H[i] = H_half_[i] + hdt * r_.dH[i];
       limit_tensor(i);
-      floor_capped_density(i);
+      floor_asph_density(i);
     }
   }
   times_.integrate +=

@@ -240,7 +240,7 @@ private:
   /// ASPH with a continuity density: rho_i at least its own kernel share m_i |det G_i| W(0)
   /// (bound_scalar_h's floor for H); with the ideal-H blend only once H is at its largest
   /// eigenvalue limit in every direction.
-  void floor_capped_density(std::size_t i);
+  void floor_asph_density(std::size_t i);
   /// The bounds bound_scalar_h holds h in, for the real particles from `first` on (they follow
   /// from the mass and the material alone: set when particles are made or restored).
   void set_h_range(std::size_t first);
