@@ -63,16 +63,22 @@ Measured run_sph(const problems::Scene& scene) {
   return m;
 }
 
+/// The suite's contract (the file's header): the run completed, its energy error below
+/// `energy_bound`, momentum to round-off, and no pair of particles closer than `pair_floor` dx.
+void expect_stable(const Measured& m, double energy_bound, double pair_floor) {
+  EXPECT_EQ(m.summary.status, "completed") << m.summary.variant;
+  EXPECT_LT(m.summary.energy_rel, energy_bound) << m.summary.variant;
+  EXPECT_LT(m.summary.momentum_rel, 1e-12) << m.summary.variant;
+  EXPECT_GT(m.pair_floor, pair_floor) << m.summary.variant;
+}
+
 } // namespace
 
 TEST(Stability, VeryStiffSolidOverThousandsOfSteps) {
   // bulk modulus 100x steel's: c0 = 45 km/s, a CFL step of 8 ns, 10^4 steps
   const auto m = run_sph(scene_of("problems/stability/stiff_blocks.prm"));
-  EXPECT_EQ(m.summary.status, "completed");
+  expect_stable(m, 1e-3, 0.5);
   EXPECT_GT(m.summary.steps, 5000);
-  EXPECT_LT(m.summary.energy_rel, 1e-3);
-  EXPECT_LT(m.summary.momentum_rel, 1e-12);
-  EXPECT_GT(m.pair_floor, 0.5);
 }
 
 TEST(Stability, ImpactAt12KmPerSecondIntoTheHotExpandedRegime) {
@@ -93,16 +99,13 @@ TEST(Stability, ImpactAt12KmPerSecondIntoTheHotExpandedRegime) {
                                         "Time/Minimum time step fraction=0.05"};
   overrides.insert(overrides.end(), expanded.begin(), expanded.end());
   const auto m = run_sph(scene_of("problems/plate_penetration/sph_coarse.prm", overrides));
-  EXPECT_EQ(m.summary.status, "completed");
+  expect_stable(m, 1e-3, 0.05);
   EXPECT_GT(m.hot_expanded, 100u); // the regime of the name is reached (727 at the end)
-  EXPECT_LT(m.summary.energy_rel, 1e-3);
-  EXPECT_LT(m.summary.momentum_rel, 1e-12);
-  EXPECT_GT(m.pair_floor, 0.05);
 }
 
 TEST(Stability, GasExpandingIntoVacuum) {
   const auto m = run_sph(scene_of("problems/stability/gas_expansion.prm"));
-  EXPECT_EQ(m.summary.status, "completed");
+  expect_stable(m, 1e-3, 0.5);
   // The front falls from 1 to 3.2e-3 (there h reaches its bound, 10 h0, and the density stops at
   // the particle's own kernel share; before that bound it fell to 2e-7); the bulk to 0.073 (median) by t = 3, after which every particle
   // has lost its neighbours and flies ballistically with the density it had (so a longer run
@@ -110,9 +113,6 @@ TEST(Stability, GasExpandingIntoVacuum) {
   EXPECT_LT(m.rho_min, 0.01);
   EXPECT_LT(m.rho_median, 0.1);
   EXPECT_GT(m.rho_min, 0.0);
-  EXPECT_LT(m.summary.energy_rel, 1e-3);
-  EXPECT_LT(m.summary.momentum_rel, 1e-12);
-  EXPECT_GT(m.pair_floor, 0.5);
 }
 
 TEST(Stability, GasExpandingIntoVacuumWithAsph) {
@@ -125,13 +125,10 @@ TEST(Stability, GasExpandingIntoVacuumWithAsph) {
   // 3.2e-3 as with SPH, energy 2.5e-4.
   const auto m =
       run_sph(scene_of("problems/stability/gas_expansion.prm", {"Method=asph", "Variant=asph"}));
-  EXPECT_EQ(m.summary.status, "completed");
+  expect_stable(m, 1e-3, 0.5);
   EXPECT_GT(m.rho_min, 1e-3);
   EXPECT_LT(m.rho_min, 0.01);
   EXPECT_LT(m.rho_median, 0.1);
-  EXPECT_LT(m.summary.energy_rel, 1e-3);
-  EXPECT_LT(m.summary.momentum_rel, 1e-12);
-  EXPECT_GT(m.pair_floor, 0.5);
 }
 
 TEST(Stability, AsphDebrisWhoseNeighboursRecedeFasterThanItsTensor) {
@@ -144,11 +141,8 @@ TEST(Stability, AsphDebrisWhoseNeighboursRecedeFasterThanItsTensor) {
   // whose H evolves takes it through: 466 steps, energy 8.6e-6, smallest pair distance 0.29 dx.
   const auto m =
       run_sph(scene_of("problems/plate_penetration/asph_coarse.prm", {"Time/End time=3e-6"}));
-  EXPECT_EQ(m.summary.status, "completed");
+  expect_stable(m, 1e-3, 0.05);
   EXPECT_NEAR(m.summary.end_time, 3e-6, 1e-12);
-  EXPECT_LT(m.summary.energy_rel, 1e-3);
-  EXPECT_LT(m.summary.momentum_rel, 1e-12);
-  EXPECT_GT(m.pair_floor, 0.05);
 }
 
 TEST(Stability, ElasticBodyBreathingForThousandsOfPeriods) {
