@@ -5,8 +5,8 @@
 #        machine falls on all of them: the fastest wall time of ROUNDS runs each, and ASPH / SPH.
 #        Prints; decides nothing.
 # usage: bash bench/builds.sh [BUILD_DIR] [OUT_DIR] [ROUNDS] [FLAGS ...]
-#   FLAGS: one CMAKE_CXX_FLAGS value per variant build (default: the two AVX2 builds of the
-#   README); each is configured and built (the impact target) in OUT_DIR/build_N.
+#   FLAGS: one CMAKE_CXX_FLAGS value per variant build (default: the two AVX2 builds of
+#   docs/performance.md); each is configured and built (the impact target) in OUT_DIR/build_N.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}

@@ -3,7 +3,7 @@
 # @brief The Taylor plate with Johnson-Cook iron (the `Johnson-Cook` defaults, heated by 0.9 of
 #        its plastic work, c_p 452 J/(kg K)) for SPH, ASPH and FE, and the same without its rate
 #        factor (C = 0) and without its heating (c_p = 0), beside the scenes' elastic-perfectly
-#        plastic iron; 2 threads, frames off, one run each. Prints the README's table (final
+#        plastic iron; 2 threads, frames off, one run each. Prints docs/fem.md's table (final
 #        height x width). Prints; decides nothing.
 # usage: bash bench/johnson_cook.sh [BUILD_DIR] [OUT_DIR]
 set -euo pipefail

@@ -3,7 +3,7 @@
 # @brief The hybrid plate penetration's conversion sweep: `problems/plate_penetration/hybrid.prm`
 #        to 20 us with the step criterion's fraction (`Coupling/Time step ratio limit`) at 0.5 to
 #        0.95 for the `nodes` interface and 0.5 to 0.9 for `sub-cells`, 2 threads, frames off; one
-#        run each. Prints the README's sweep table (crater, debris, residual velocity, conversions,
+#        run each. Prints the sweep table of docs/hybrid.md (crater, debris, residual velocity, conversions,
 #        steps, the energy error and its two sides). Prints; decides nothing.
 # usage: bash bench/sweep.sh [BUILD_DIR] [OUT_DIR]
 set -euo pipefail
@@ -27,7 +27,7 @@ done
 python3 - "$own" "${runs[@]}" <<'PY'
 import json, sys
 own = float(sys.argv[1])
-def sci(v):  # 1.8e-4, as the README's prose writes it
+def sci(v):  # 1.8e-4, as the docs' prose writes it
     return f"{v:.1e}".replace("e-0", "e-").replace("e+0", "e+")
 print("| step limit | interface | crater (cm) | L/W | residual (m/s) | conversions / elements left "
       "| steps | energy error (mesh, particles) |")

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # @file scripts/results.sh
 # @brief Regenerates the results of the README: runs the Taylor plate scenes, the speed bench and
-#        the ParaView pictures, writes docs/results.md and the README's table between its markers.
+#        the ParaView pictures, writes docs/results.md, the README's tables between their markers,
+#        and those of docs/fem.md (Johnson–Cook) and docs/hybrid.md (the conversion sweep).
 # usage: bash scripts/results.sh [BUILD_DIR [STAGE ...]]   (after the README's build command)
 # STAGEs (default: all, in this order): taylor bench_taylor fem penetration bench_penetration
 # bench_hybrid sweep johnson_cook study; `tables` runs none. The tables are always rebuilt, from what
@@ -157,14 +158,15 @@ readme = open("README.md").read()
 block = ("<!-- results:begin -->\n" + table + "\n\n" + bench + "\n\n" + bench_fem + "\n\n" + table3 + "\n\n" + bench_pen
          + "\n\n" + bench_hybrid + "\n<!-- results:end -->")
 readme = re.sub(r"<!-- results:begin -->.*?<!-- results:end -->", lambda m: block, readme, flags=re.S)
-# tables that stand in the README's sections, each in a block of its own (in a list item each line
+# tables that stand in the sections of docs/, each in a block of its own (in a list item each line
 # keeps the marker's indent)
-def in_readme(readme, name, text):
+def in_block(doc, name, text):
     def indented(m):
         lines = [f"<!-- {name}:begin -->", *text.split("\n"), f"<!-- {name}:end -->"]
         return "\n".join(m.group(1) + line for line in lines)
-    return re.sub(rf"^([ \t]*)<!-- {name}:begin -->.*?<!-- {name}:end -->", indented, readme, flags=re.S | re.M)
-readme = in_readme(readme, "sweep", sweep)
-readme = in_readme(readme, "johnson_cook", johnson_cook)
+    return re.sub(rf"^([ \t]*)<!-- {name}:begin -->.*?<!-- {name}:end -->", indented, doc, flags=re.S | re.M)
 open("README.md", "w").write(readme)
+for path, name, text in [("docs/hybrid.md", "sweep", sweep), ("docs/fem.md", "johnson_cook", johnson_cook)]:
+    doc = in_block(open(path).read(), name, text)
+    open(path, "w").write(doc)
 PY

@@ -6,7 +6,7 @@ second row (over the rows' central halves), in units of the initial spacing DX; 
 and largest axis of H over the first row's central half, and the smallest axis of any particle, in
 units of the initial h H0. Then, at the last frame, the same mean axes row by row up the plate.
 usage: xvfb-run -a pvbatch tests/paraview_foot_axes.py RUN.pvd DX H0 ROW
-(README, ASPH's cost: the G smoothing and the time step.)
+(docs/performance.md, why ASPH takes 1.35x the steps: the G smoothing and the time step.)
 """
 import sys
 

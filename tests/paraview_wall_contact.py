@@ -3,7 +3,7 @@
 nodes or particle centres), the height of the widest above the wall, and the span of those on the
 wall (within 1e-7 m: nodes land on it; particle centres stay half a spacing above).
 usage: xvfb-run -a pvbatch tests/paraview_wall_contact.py RUN.pvd
-(README, The FE solid: the anvil's plate lifts off, the symmetry plane's stays.)
+(docs/fem.md, the wall's normal condition: the anvil's plate lifts off, the symmetry plane's stays.)
 """
 import sys
 

@@ -96,10 +96,10 @@ TEST(TaylorPlate, AsphStepIsSetAtTheWall) {
 TEST(TaylorPlate, FemShapeWithinTheIssueBounds) {
   // the issue's bounds [2.00, 2.25] x [1.45, 1.85] cm (EPIC-2 2.11 x 1.70), with the wall a
   // symmetry plane as the particle rows' ghost rows make it: measured 2.074 x 1.779 cm (as an
-  // anvil the plate lifts off and its edges flare to 1.905 cm; README). Energy, with what the
+  // anvil the plate lifts off and its edges flare to 1.905 cm; docs/fem.md). Energy, with what the
   // walls took on the books: measured 1.4e-5, asserted 3e-5 (3.6e-5 while the elements booked
   // the deviatoric power on the end-of-step volume, 2.9e-4 while they booked the bulk viscosity's
-  // work once a step instead of as the trapezoid the forces do, README).
+  // work once a step instead of as the trapezoid the forces do, docs/fem.md).
   const auto s = summary("taylor_plate_fem");
   EXPECT_EQ(s["run"]["elements"].get<int>(), 1340);
   expect_taylor_plate(s, 0.0185, 3e-5);
@@ -110,7 +110,7 @@ TEST(TaylorPlate, JohnsonCookPlateIsTheSameForParticlesAndElements) {
   // The three plates with Johnson-Cook iron (A 175 MPa, B 380 MPa, n 0.32, C 0.06, m 0.55) heated
   // by 0.9 of their plastic work (c_p 452 J/(kg K)): three discretisations of one material law,
   // whose heights must agree. Measured: SPH 2.060, ASPH 2.085, FE 2.062 cm. What each term of the
-  // law moves (one run each, README): without the rate factor (C = 0) SPH 1.876, ASPH 1.905 and
+  // law moves (one run each, docs/fem.md): without the rate factor (C = 0) SPH 1.876, ASPH 1.905 and
   // FE 1.852 cm; without the heating (c_p = 0) 2.119, 2.124 and 2.112. ASPH stands 1-2 % above FE
   // on this lattice with either law (elastic-perfectly plastic: 2.113 against 2.074; at 134 x 40
   // particles 2.084 against FE's 2.071 on the finer mesh).
@@ -132,7 +132,7 @@ TEST(TaylorPlate, JohnsonCookPlateIsTheSameForParticlesAndElements) {
 TEST(TaylorPlate, HybridShapeWithinTheIssueBounds) {
   // the FE plate converting into ASPH particles near the impact face: the issue's bounds
   // [2.00, 2.25] x [1.45, 1.85] cm (EPIC-2 2.11 x 1.70); measured 2.091 x 1.728 cm. Energy, the
-  // walls' share on the books: measured 1.7e-5, asserted 1e-4 (README: 3.1e-5 with the FE's
+  // walls' share on the books: measured 1.7e-5, asserted 1e-4 (docs/hybrid.md: 3.1e-5 with the FE's
   // deviatoric power on the end-of-step volume, 1.3e-4 before the FE's bulk viscosity was
   // booked as a trapezoid, 8.0e-5 before the wall nodes' prediction, 6.8e-4
   // with the mesh nodes' G in the particles' G field); mass to the round-off of the conversions.
@@ -143,7 +143,7 @@ TEST(TaylorPlate, HybridShapeWithinTheIssueBounds) {
   // the particles' side of the books (their energy change less what the interface gave the mesh
   // and what the conversions gave them): measured -8.1e-6 of the initial energy. With the wall
   // nodes shown to the particles moving into the symmetry plane at dt/2 a (the prediction the
-  // next step's walls take back) it was -2.2e-4, and first order in the step (README).
+  // next step's walls take back) it was -2.2e-4, and first order in the step (docs/hybrid.md).
   EXPECT_LT(std::abs(k["energy_error_particles_rel"].get<double>()), 5e-5);
   const long conversions = k["conversions"];
   std::printf("%ld conversions, %ld elements left, %zu particles\n", conversions,
@@ -204,6 +204,6 @@ TEST(PlatePenetration, HybridCraterAndDebrisWithinTable3) {
   EXPECT_LT(k["conversion_momentum_rel"].get<double>(), 1e-12);
   EXPECT_LT(k["conversion_energy_rel"].get<double>(), 1e-12);
   // the elements convert before the shock crushes them: measured 5.6e-5 (1.8e-4 when they
-  // convert at 0.6 of their initial step instead of 0.8: README, the conversion sweep)
+  // convert at 0.6 of their initial step instead of 0.8: docs/hybrid.md, the conversion sweep)
   EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), 2e-4);
 }
