@@ -106,7 +106,8 @@ void declare_material(ParameterHandler& ph) {
 
 void declare_body(ParameterHandler& ph) {
   ph.declare_entry("Shape", "block", Patterns::Selection("block|disc_rings|cylinder|mesh_file"),
-                   "cylinder: 3D, FE only, axis along y; mesh_file: FE only, a Gmsh file");
+                   "cylinder: 3D, axis along y (a mesh, or particles on a lattice of Spacing); "
+                   "mesh_file: FE only, a Gmsh file");
   ph.declare_entry("Material", "1", Patterns::Integer(1, 16), "1-based material number");
   ph.declare_entry("Discretisation", "auto", Patterns::Selection("auto|mesh|particles"),
                    "auto: a mesh with Method = fem or hybrid, particles otherwise; hybrid scenes "
@@ -117,7 +118,8 @@ void declare_body(ParameterHandler& ph) {
                    "block of particles: particles along each axis (a meshed block uses Elements)");
   ph.declare_entry("Centre", "0, 0", doubles(), "disc: centre [m]");
   ph.declare_entry("Radius", "0", Patterns::Double(0), "disc: radius [m]");
-  ph.declare_entry("Spacing", "0", Patterns::Double(0), "disc: ring spacing [m]");
+  ph.declare_entry("Spacing", "0", Patterns::Double(0),
+                   "disc: ring spacing; cylinder of particles: lattice spacing [m]");
   ph.declare_entry("Length", "0", Patterns::Double(0), "cylinder: length along y [m]; Centre is its lower end");
   ph.declare_entry("Elements", "10, 10", Patterns::List(Patterns::Integer(1, 100000), 1, 3, ","),
                    "FE: block: elements along each axis; cylinder: axial subdivisions");
@@ -522,16 +524,25 @@ public:
       b.mesh_file = mesh.string();
       b.mesh_scale = ph_.get_double("Mesh scale");
     } else if (b.shape == problems::BodySpec::Shape::cylinder) {
-      if (dim != 3 || !b.meshed)
-        throw ParameterError(file_ + ": " + sec + "/Shape = cylinder needs Dimension = 3 and a meshed body");
+      if (dim != 3)
+        throw ParameterError(file_ + ": " + sec + "/Shape = cylinder needs Dimension = 3");
       b.centre = get_doubles(ph_, "Centre");
       require_length(sec, "Centre", b.centre.size(), dim);
       b.radius = ph_.get_double("Radius");
       b.length = ph_.get_double("Length");
       if (!(b.radius > 0) || !(b.length > 0))
         throw ParameterError(file_ + ": " + sec + "/Radius and Length must be positive");
-      if (b.elements.size() != 1)
-        throw ParameterError(file_ + ": " + sec + "/Elements of a cylinder is one number (axial subdivisions)");
+      if (b.meshed) {
+        if (b.elements.size() != 1)
+          throw ParameterError(file_ + ": " + sec +
+                               "/Elements of a cylinder is one number (axial subdivisions)");
+      } else {
+        b.spacing = ph_.get_double("Spacing");
+        if (!(b.spacing > 0) || b.spacing > b.radius || b.spacing > b.length)
+          throw ParameterError(file_ + ": " + sec +
+                               "/Spacing of a cylinder of particles must be positive, "
+                               "at most its Radius and its Length");
+      }
     } else {
       if (dim != 2) throw ParameterError(file_ + ": " + sec + "/Shape = disc_rings needs Dimension = 2");
       b.centre = get_doubles(ph_, "Centre");
@@ -718,10 +729,12 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
     if (b.meshed) {
       for (int c : b.elements) count *= c;
       count *= std::pow(2.0, sc.dim * b.refinements) * (b.shape == problems::BodySpec::Shape::cylinder ? 5 : 1);
-    } else if (b.shape == problems::BodySpec::Shape::block)
+    } else if (b.shape == problems::BodySpec::Shape::block) {
       for (int c : b.counts) count *= c;
-    else
+    } else {
       count = M_PI * (b.radius / b.spacing) * (b.radius / b.spacing);
+      if (b.shape == problems::BodySpec::Shape::cylinder) count *= b.length / b.spacing;
+    }
     particles += count;
   }
   if (particles > double(sc.max_particles))

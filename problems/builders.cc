@@ -57,7 +57,8 @@ void check_in_front_of_walls(const Scene& scene, std::size_t body,
 }
 
 double body_spacing(const BodySpec& body) {
-  if (body.shape == BodySpec::Shape::disc_rings) return body.spacing;
+  if (body.shape == BodySpec::Shape::disc_rings || body.shape == BodySpec::Shape::cylinder)
+    return body.spacing;
   double dx = std::numeric_limits<double>::infinity();
   for (std::size_t d = 0; d < body.size.size(); ++d) dx = std::min(dx, body.size[d] / body.counts[d]);
   return dx;
@@ -113,6 +114,30 @@ void add_points(const Scene& scene, const BodySpec& body, sph::Particles<dim>& o
       push<dim>(out, x, volume, h_dx, scene, body);
     }
     return;
+  }
+  // cylinder (3D, axis along y from the Centre of its lower end): the cubic lattice of spacing dx
+  // across the axis, clipped to the radius, in round(Length / dx) layers along it (the layers'
+  // spacing Length / layers, so that the ends lie where they are given); each particle has its
+  // cell's volume, as a block's do
+  if (body.shape == BodySpec::Shape::cylinder) {
+    if constexpr (dim == 3) {
+      const double dx = body.spacing;
+      const int layers = std::max(1, int(std::lround(body.length / dx)));
+      const double dy = body.length / layers;
+      const int across = int(std::ceil(body.radius / dx));
+      for (int l = 0; l < layers; ++l)
+        for (int a = -across; a < across; ++a)
+          for (int c = -across; c < across; ++c) {
+            const double x = (a + 0.5) * dx, z = (c + 0.5) * dx;
+            if (x * x + z * z >= body.radius * body.radius) continue;
+            const sph::Vec<dim> at(body.centre[0] + x, body.centre[1] + (l + 0.5) * dy,
+                                   body.centre[2] + z);
+            push<dim>(out, at, dx * dx * dy, dx, scene, body);
+          }
+      return;
+    } else {
+      throw std::invalid_argument("cylinder bodies are 3D only");
+    }
   }
   // disc (2D) on concentric rings of spacing dx: ring k at radius (k + 1/2) dx carries
   // round(2 pi r / dx) particles of equal share of the ring's area, so the total mass is exact.

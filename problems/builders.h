@@ -1,6 +1,7 @@
 /**
  * @file problems/builders.h
- * @brief Geometry builders: particles of a block lattice or of a disc on concentric rings.
+ * @brief Geometry builders: particles of a block lattice, of a disc on concentric rings, or of a
+ *        cylinder (3D) on a clipped lattice.
  */
 #pragma once
 
@@ -32,7 +33,8 @@ std::vector<sph::Wall<dim>> build_walls(const Scene& scene);
 void check_in_front_of_walls(const Scene& scene, std::size_t body,
                              const std::vector<std::array<double, 3>>& points, const char* what);
 
-/// The lattice spacing of a body (block: the smallest of size/count; disc: the ring spacing).
+/// The lattice spacing of a body (block: the smallest of size/count; disc: the ring spacing;
+/// cylinder of particles: its Spacing).
 double body_spacing(const BodySpec& body);
 
 } // namespace problems

@@ -76,6 +76,7 @@ Observables taylor_shape(const Scene& scene, const sph::Particles<dim>& p) {
   }
   centroid /= double(p.n_real);
   double width = 0;
+  [[maybe_unused]] double diameter = 0;
   if constexpr (dim == 1) {
     width = 0;
   } else if constexpr (dim == 2) {
@@ -87,15 +88,25 @@ Observables taylor_shape(const Scene& scene, const sph::Particles<dim>& p) {
     }
     width = hi - lo + dx;
   } else {
-    double r_max = 0;
+    // as the FE bar's: the extent along x, and the diameter about the body's axis (its Centre,
+    // along the wall's normal; the centroid's line if it has none), plus one spacing
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo, r_max = 0;
+    sph::Vec<dim> axis = centroid;
+    if (scene.bodies[0].centre.size() == std::size_t(dim))
+      for (int d = 0; d < dim; ++d)
+        axis[d] = scene.bodies[0].centre[std::size_t(d)];
     for (std::size_t i = 0; i < p.n_real; ++i) {
-      const sph::Vec<dim> d = p.x[i] - centroid;
+      lo = std::min(lo, p.x[i][0]);
+      hi = std::max(hi, p.x[i][0]);
+      const sph::Vec<dim> d = p.x[i] - axis;
       r_max = std::max(r_max, (d - d.dot(n) * n).norm());
     }
-    width = 2 * r_max + dx;
+    width = hi - lo + dx;
+    diameter = 2 * r_max + dx;
   }
   Observables out = {{"final_height_m", top + 0.5 * dx}, {"final_width_m", width}};
   if constexpr (dim == 2) out.push_back({"impact_end_void_over_spacing", impact_end_void(scene, p)});
+  if constexpr (dim == 3) out.push_back({"final_diameter_m", diameter});
   return out;
 }
 

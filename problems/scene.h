@@ -27,7 +27,7 @@ struct BodySpec {
   std::vector<int> counts;          ///< block: particles per direction
   std::vector<double> centre;       ///< disc: centre [m]
   double radius = 0;                ///< disc: radius [m]
-  double spacing = 0;               ///< disc: ring spacing [m]
+  double spacing = 0; ///< disc: ring spacing; cylinder of particles: lattice spacing [m]
   double length = 0;                ///< cylinder: length along y [m] (centre: of its lower end)
   std::vector<int> elements;        ///< FE: elements per axis (block), axial subdivisions (cylinder)
   int refinements = 0;              ///< FE: global refinements of that mesh

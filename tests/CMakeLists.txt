@@ -70,6 +70,18 @@ add_test(NAME run_taylor_bar_3d_fem
 set_tests_properties(run_taylor_bar_3d_fem PROPERTIES FIXTURES_SETUP taylor_bar_3d_fem
                      LABELS regression TIMEOUT 600)
 
+# the 3D Taylor bar as particles, at twice the FE section's spacing (10 across, 2720 particles),
+# frames off: the particles and the mesh must agree
+foreach(variant sph asph)
+  add_test(NAME run_taylor_bar_3d_${variant}
+           COMMAND impact run ${PROJECT_SOURCE_DIR}/problems/taylor_bar_3d/${variant}.prm
+                   --output ${IMPACT_TEST_OUTPUT}/taylor_bar_3d_${variant}_coarse --quiet
+                   --set "Variant=${variant}_coarse" --set "Output/Write frames=false"
+                   --set "Body 1/Spacing=0.00076")
+  set_tests_properties(run_taylor_bar_3d_${variant} PROPERTIES
+                       FIXTURES_SETUP taylor_bar_3d_particles LABELS regression TIMEOUT 600)
+endforeach()
+
 add_executable(regression_tests test_regression.cc)
 target_link_libraries(regression_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 add_test(NAME regression_taylor_plate_sph COMMAND regression_tests --gtest_filter=TaylorPlate.Sph*)
@@ -92,6 +104,10 @@ set_tests_properties(regression_taylor_plate_hybrid PROPERTIES FIXTURES_REQUIRED
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
 add_test(NAME regression_taylor_plate_jc COMMAND regression_tests --gtest_filter=TaylorPlate.JohnsonCook*)
 set_tests_properties(regression_taylor_plate_jc PROPERTIES FIXTURES_REQUIRED taylor_plate_jc
+                     ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
+add_test(NAME regression_taylor_bar_3d COMMAND regression_tests --gtest_filter=TaylorBar3d.*)
+set_tests_properties(regression_taylor_bar_3d PROPERTIES
+                     FIXTURES_REQUIRED "taylor_bar_3d_fem;taylor_bar_3d_particles"
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
 add_test(NAME regression_taylor_plate_asph COMMAND regression_tests --gtest_filter=TaylorPlate.Asph*)
 set_tests_properties(regression_taylor_plate_asph PROPERTIES FIXTURES_REQUIRED taylor_plate_asph

@@ -7,11 +7,13 @@
 #include "io/checkpoint.h"
 #include "io/parameters.h"
 #include "io/progress.h"
+#include "problems/builders.h"
 
 #include <gtest/gtest.h>
 
 #include <omp.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -112,6 +114,44 @@ TEST(Parameters, MissingFile) {
 TEST(Parameters, MaterialNumberOutOfRange) {
   const auto f = variant_file("set Material = 1", "set Material = 3", "mat.prm");
   EXPECT_NE(error_of(f).find("Body 1/Material"), std::string::npos) << error_of(f);
+}
+
+TEST(Parameters, ParticleCylinderIsTheClippedLattice) {
+  // the 3D Taylor bar as particles, at twice its spacing: radius 5 dx, length 33.5 dx
+  const std::string bar = std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_bar_3d/sph.prm";
+  const auto sc = io::read_scene(bar, {"Body 1/Spacing=0.00076"});
+  const auto p = problems::build_particles<3>(sc);
+  const double r = 0.0038, length = 0.02546, dx = 0.00076, rho = 7850;
+  const int layers = 34; // round(33.5)
+  const double dy = length / layers;
+  // the cells of the square lattice across the axis whose centres lie inside the radius, counted
+  // here on their own: (a + 1/2)^2 + (c + 1/2)^2 < 25 for a, c in [-5, 5)
+  int per_layer = 0;
+  for (int a = -5; a < 5; ++a)
+    for (int c = -5; c < 5; ++c)
+      per_layer += (a + 0.5) * (a + 0.5) + (c + 0.5) * (c + 0.5) < 25;
+  EXPECT_EQ(per_layer, 80);
+  ASSERT_EQ(p.n_real, std::size_t(per_layer * layers));
+  double mass = 0, y_min = 1, y_max = -1;
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    EXPECT_LT(std::hypot(p.x[i][0], p.x[i][2]), r);
+    EXPECT_DOUBLE_EQ(p.m[i], rho * dx * dx * dy);
+    EXPECT_DOUBLE_EQ(p.h[i], 1.2 * dx);
+    EXPECT_DOUBLE_EQ(p.v[i][1], -200.0);
+    // on the layers (l + 1/2) dy
+    const double l = p.x[i][1] / dy - 0.5;
+    EXPECT_NEAR(l, std::round(l), 1e-9);
+    y_min = std::min(y_min, p.x[i][1]);
+    y_max = std::max(y_max, p.x[i][1]);
+    mass += p.m[i];
+  }
+  EXPECT_NEAR(y_min, 0.5 * dy, 1e-12);
+  EXPECT_NEAR(y_max, length - 0.5 * dy, 1e-12);
+  // the staircase of 80 cells against pi 25 = 78.5: the bar's mass 1.9 % over the cylinder's
+  EXPECT_NEAR(mass / (rho * M_PI * r * r * length), 80 / (25 * M_PI), 1e-12);
+  // a spacing over the radius, or a cylinder in 2D, is refused by name
+  EXPECT_NE(error_of(bar, {"Body 1/Spacing=0.005"}).find("Body 1/Spacing"), std::string::npos);
+  EXPECT_NE(error_of(bar, {"Body 1/Spacing=0"}).find("Body 1/Spacing"), std::string::npos);
 }
 
 TEST(Parameters, OverridesApplyAndAreChecked) {

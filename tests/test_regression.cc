@@ -1,7 +1,8 @@
 /**
  * @file tests/test_regression.cc
  * @brief Regression against Table 1 of Liu, Liu & Lam (2006): reads summary.json of the run made
- *        by the CTest fixture (the real `impact` executable on problems/taylor_plate/sph.prm).
+ *        by the CTest fixture (the real `impact` executable on problems/taylor_plate/sph.prm), and
+ *        of the 3D Taylor bar: its mesh and its particles agree.
  */
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <string>
 
 namespace {
 
@@ -206,4 +208,33 @@ TEST(PlatePenetration, HybridCraterAndDebrisWithinTable3) {
   // the elements convert before the shock crushes them: measured 5.6e-5 (1.8e-4 when they
   // convert at 0.6 of their initial step instead of 0.8: docs/hybrid.md, the conversion sweep)
   EXPECT_LT(s["conservation"]["energy_rel"].get<double>(), 2e-4);
+}
+
+TEST(TaylorBar3d, ParticlesAndMeshAgree) {
+  // The 3D Taylor bar (a cylinder 0.76 cm across, 2.546 cm long, at 200 m/s) as 800 hexahedra and
+  // as 2720 particles (SPH and ASPH, 10 across: half the FE section's resolution): three
+  // discretisations of one bar, whose final heights must agree as the Taylor plates' do (2.5 %,
+  // the Johnson-Cook plates' bound for ASPH), and whose foot diameters agree within one particle
+  // spacing (what the particles' extent, centre plus half a spacing, can resolve). Measured: FE
+  // 2.068 cm; SPH 2.107, ASPH 2.088 cm.
+  const auto fem = summary("taylor_bar_3d_fem");
+  const auto sph = summary("taylor_bar_3d_sph_coarse"), asph = summary("taylor_bar_3d_asph_coarse");
+  const double dx = 0.00076;
+  EXPECT_EQ(fem["status"], "completed");
+  const double h_fem = fem["observables"]["final_height_m"];
+  const double d_fem = fem["observables"]["final_diameter_m"];
+  for (const auto* s : {&sph, &asph}) {
+    EXPECT_EQ((*s)["status"], "completed");
+    EXPECT_NEAR((*s)["run"]["end_time_s"].get<double>(), 1e-4, 1e-12);
+    EXPECT_EQ((*s)["run"]["particles"].get<int>(), 2720);
+    EXPECT_EQ((*s)["conservation"]["mass_rel"].get<double>(), 0.0);
+    EXPECT_LT((*s)["conservation"]["energy_rel"].get<double>(), 1e-4);
+    const double h = (*s)["observables"]["final_height_m"],
+                 d = (*s)["observables"]["final_diameter_m"];
+    std::printf("%s: height %.4f cm (FE %.4f), foot diameter %.4f cm (FE %.4f)\n",
+                (*s)["method"].get<std::string>().c_str(), 100 * h, 100 * h_fem, 100 * d,
+                100 * d_fem);
+    EXPECT_NEAR(h, h_fem, 0.025 * h_fem);
+    EXPECT_NEAR(d, d_fem, dx);
+  }
 }
