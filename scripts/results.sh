@@ -92,8 +92,10 @@ def piece(name, make):
     return f"<!-- {name} -->\n{text}\n<!-- /{name} -->"
 def read(path):
     return lambda: open(path).read().strip()
-def row(variant, label):
-    s = json.load(open(f"{out}/taylor_plate_{variant}/summary.json"))
+def shape_row(run, label, width_key, void_column):
+    # a Taylor run's row: height, width (or diameter), the plate's impact-end void, what it was
+    # made of, steps, wall time, energy error
+    s = json.load(open(f"{out}/{run}/summary.json"))
     o, r, c = s["observables"], s["run"], s["conservation"]
     if "coupling" in s:  # a hybrid run: the mesh left and the particles it made
         k = s["coupling"]
@@ -101,9 +103,12 @@ def row(variant, label):
     elif "elements" in r:  # an FE run: no particles, no void measure
         void, count = "(mesh)", f"{r['elements']} elements"
     else:
-        void, count = f"{o['impact_end_void_over_spacing']:.1f}", f"{r['particles']}"
-    return (f"| {label} | {100*o['final_height_m']:.3f} | {100*o['final_width_m']:.3f} | {void} | {count} | "
-            f"{r['steps']} | {r['wall_s']:.1f} | {c['energy_rel']:.1e} |")
+        void, count = (f"{o['impact_end_void_over_spacing']:.1f}" if void_column else ""), f"{r['particles']}"
+    cells = [label, f"{100*o['final_height_m']:.3f}", f"{100*o[width_key]:.3f}", *([void] if void_column else []),
+             count, f"{r['steps']}", f"{r['wall_s']:.1f}", f"{c['energy_rel']:.1e}"]
+    return "| " + " | ".join(cells) + " |"
+def row(variant, label):
+    return shape_row(f"taylor_plate_{variant}", label, "final_width_m", True)
 table = piece("table1", lambda: "\n".join([
     "| Taylor plate, 200 m/s, t = 100 us | final height (cm) | final width (cm) | impact-end void (dx) "
     "| particles | steps | wall (s) | energy error |",
@@ -122,11 +127,7 @@ table = piece("table1", lambda: "\n".join([
     "| EPIC-2 (Lagrangian FE), Johnson | 2.11 | 1.70 | | | | | |",
 ]))
 def bar_row(run, label):
-    s = json.load(open(f"{out}/{run}/summary.json"))
-    o, r, c = s["observables"], s["run"], s["conservation"]
-    count = f"{r['elements']} elements" if "elements" in r else f"{r['particles']}"
-    return (f"| {label} | {100*o['final_height_m']:.3f} | {100*o['final_diameter_m']:.3f} | {count} | "
-            f"{r['steps']} | {r['wall_s']:.1f} | {c['energy_rel']:.1e} |")
+    return shape_row(run, label, "final_diameter_m", False)
 bar3d = piece("bar3d", lambda: "\n".join([
     "| 3D Taylor bar, 200 m/s, t = 100 us | final height (cm) | foot diameter (cm) | particles | steps "
     "| wall (s) | energy error |",
