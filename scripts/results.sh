@@ -49,6 +49,8 @@ if want fem; then
 fi
 if want bar3d; then
   scenes taylor_bar_3d sph asph
+  picture paraview_bar3d taylor_bar_3d_sph taylor_bar_3d_sph 0.00038
+  picture paraview_bar3d taylor_bar_3d_asph taylor_bar_3d_asph 0.00038
   for variant in sph asph; do
     "$build"/impact run problems/taylor_bar_3d/$variant.prm --output "$out/taylor_bar_3d_${variant}_coarse" \
       --quiet --set "Variant=${variant}_coarse" --set "Output/Write frames=false" --set "Body 1/Spacing=0.00076"

@@ -70,14 +70,13 @@ add_test(NAME run_taylor_bar_3d_fem
 set_tests_properties(run_taylor_bar_3d_fem PROPERTIES FIXTURES_SETUP taylor_bar_3d_fem
                      LABELS regression TIMEOUT 600)
 
-# the 3D Taylor bar as particles, at twice the FE section's spacing (10 across, 2720 particles),
-# frames off: the particles and the mesh must agree
+# the 3D Taylor bar as particles, at twice the FE section's spacing (10 across, 2720 particles):
+# the particles and the mesh must agree
 foreach(variant sph asph)
   add_test(NAME run_taylor_bar_3d_${variant}
            COMMAND impact run ${PROJECT_SOURCE_DIR}/problems/taylor_bar_3d/${variant}.prm
                    --output ${IMPACT_TEST_OUTPUT}/taylor_bar_3d_${variant}_coarse --quiet
-                   --set "Variant=${variant}_coarse" --set "Output/Write frames=false"
-                   --set "Body 1/Spacing=0.00076")
+                   --set "Variant=${variant}_coarse" --set "Body 1/Spacing=0.00076")
   set_tests_properties(run_taylor_bar_3d_${variant} PROPERTIES
                        FIXTURES_SETUP taylor_bar_3d_particles LABELS regression TIMEOUT 600)
 endforeach()
@@ -147,6 +146,13 @@ if(PVBATCH AND XVFB_RUN)
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_hybrid/taylor_plate_hybrid.pvd
                    ${IMPACT_TEST_OUTPUT}/taylor_plate_hybrid/final_hybrid.png)
   set_tests_properties(paraview_taylor_plate_hybrid PROPERTIES FIXTURES_REQUIRED taylor_plate_hybrid
+                       LABELS regression TIMEOUT 300)
+  add_test(NAME paraview_taylor_bar_3d_sph
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pvbatch_on_xvfb.sh ${XVFB_RUN} ${PVBATCH} 101
+                   ${CMAKE_CURRENT_SOURCE_DIR}/paraview_bar3d.py
+                   ${IMPACT_TEST_OUTPUT}/taylor_bar_3d_sph_coarse/taylor_bar_3d_sph_coarse.pvd
+                   ${IMPACT_TEST_OUTPUT}/taylor_bar_3d_sph_coarse/final_slab.png 0.00076)
+  set_tests_properties(paraview_taylor_bar_3d_sph PROPERTIES FIXTURES_REQUIRED taylor_bar_3d_particles
                        LABELS regression TIMEOUT 300)
   foreach(run taylor_plate_fem taylor_bar_3d_fem)
     add_test(NAME paraview_${run}
