@@ -11,9 +11,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pv_common import check_finite, dark_colour_bar, open_last_frame, white_view  # noqa: E402
-from paraview.simple import (Calculator, ColorBy, GetColorTransferFunction, Render, ResetCamera,  # noqa: E402
-                             SaveScreenshot, Show, Threshold)
+from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, white_view  # noqa: E402
+from paraview.simple import Calculator, Render, ResetCamera, SaveScreenshot, Show, Threshold  # noqa: E402
 
 pvd, png, dx = sys.argv[1], sys.argv[2], float(sys.argv[3])
 reader, data, last = open_last_frame(pvd)
@@ -53,12 +52,7 @@ display = Show(slab, view)
 display.SetRepresentationType("Points")
 display.PointSize = 9
 display.RenderPointsAsSpheres = 1
-ColorBy(display, ("POINTS", "plastic_strain"))
-lut = GetColorTransferFunction("plastic_strain")
-lut.ApplyPreset("Viridis (matplotlib)", True)
-lut.RescaleTransferFunction(0.0, max(eps[1], 1e-6))
-display.SetScalarBarVisibility(view, True)
-dark_colour_bar(lut, view, "plastic strain")
+colour_by_plastic_strain([display], view, eps[1])
 view.CameraParallelProjection = 1
 view.CameraPosition = [0, 0.011, 0.08]
 view.CameraFocalPoint = [0, 0.011, 0]

@@ -8,8 +8,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pv_common import check_finite, dark_colour_bar, open_last_frame, white_view  # noqa: E402
-from paraview.simple import ColorBy, GetColorTransferFunction, Render, ResetCamera, SaveScreenshot, Show  # noqa: E402
+from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, white_view  # noqa: E402
+from paraview.simple import Render, ResetCamera, SaveScreenshot, Show  # noqa: E402
 
 REQUIRED = ["density_kg_per_m3", "pressure_Pa", "velocity_m_per_s", "deviatoric_stress_Pa", "von_mises_Pa",
             "plastic_strain", "internal_energy_J_per_kg", "smoothing_length_m", "material"]
@@ -28,12 +28,7 @@ display = Show(reader, view)
 display.SetRepresentationType("Points")
 display.PointSize = 6
 display.RenderPointsAsSpheres = 1
-ColorBy(display, ("POINTS", "plastic_strain"))
-lut = GetColorTransferFunction("plastic_strain")
-lut.ApplyPreset("Viridis (matplotlib)", True)
-lut.RescaleTransferFunction(0.0, max(eps[1], 1e-6))
-display.SetScalarBarVisibility(view, True)
-dark_colour_bar(lut, view, "plastic strain")
+colour_by_plastic_strain([display], view, eps[1])
 view.CameraPosition = [0, 0.011, 0.08]
 view.CameraFocalPoint = [0, 0.011, 0]
 view.CameraViewUp = [0, 1, 0]

@@ -8,8 +8,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pv_common import check_finite, dark_colour_bar, open_last_frame, white_view  # noqa: E402
-from paraview.simple import ColorBy, GetColorTransferFunction, Render, SaveScreenshot, Show, TensorGlyph  # noqa: E402
+from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, white_view  # noqa: E402
+from paraview.simple import Render, SaveScreenshot, Show, TensorGlyph  # noqa: E402
 
 pvd, png = sys.argv[1], sys.argv[2]
 reader, data, last = open_last_frame(pvd)
@@ -27,11 +27,7 @@ glyphs.ExtractEigenvalues = 1
 glyphs.ColorGlyphs = 1
 display = Show(glyphs, view)
 Render(view)
-ColorBy(display, ("POINTS", "plastic_strain"))
-lut = GetColorTransferFunction("plastic_strain")
-lut.ApplyPreset("Viridis (matplotlib)", True)
-display.SetScalarBarVisibility(view, True)
-dark_colour_bar(lut, view, "plastic strain", "Upper Right Corner")
+colour_by_plastic_strain([display], view, location="Upper Right Corner")
 # the impact end, where the ellipses flatten
 view.CameraPosition = [0, 0.004, 0.03]
 view.CameraFocalPoint = [0, 0.004, 0]

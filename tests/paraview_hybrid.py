@@ -9,10 +9,9 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pv_common import check_finite, dark_colour_bar, open_last_frame, white_view  # noqa: E402
+from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, white_view  # noqa: E402
 from paraview import servermanager  # noqa: E402
-from paraview.simple import (ColorBy, ExtractBlock, GetColorTransferFunction, MergeBlocks, Render,  # noqa: E402
-                             ResetCamera, SaveScreenshot, Show)
+from paraview.simple import ExtractBlock, MergeBlocks, Render, ResetCamera, SaveScreenshot, Show  # noqa: E402
 
 pvd, png = sys.argv[1], sys.argv[2]
 reader, data, last = open_last_frame(pvd)
@@ -43,18 +42,11 @@ eps_hi = max(mesh.GetPointData().GetArray("plastic_strain").GetRange()[1],
              particles.GetPointData().GetArray("plastic_strain").GetRange()[1], 1e-6)
 shown = Show(parts[1][0], view)
 shown.SetRepresentationType("Surface With Edges")
-ColorBy(shown, ("POINTS", "plastic_strain"))
 dots = Show(parts[0][0], view)
 dots.SetRepresentationType("Points")
 dots.PointSize = 4
 dots.RenderPointsAsSpheres = 1
-ColorBy(dots, ("POINTS", "plastic_strain"))
-lut = GetColorTransferFunction("plastic_strain")
-lut.ApplyPreset("Viridis (matplotlib)", True)
-lut.AutomaticRescaleRangeMode = "Never"
-lut.RescaleTransferFunction(0.0, eps_hi)
-shown.SetScalarBarVisibility(view, True)
-dark_colour_bar(lut, view, "plastic strain")
+colour_by_plastic_strain([shown, dots], view, eps_hi, fixed=True)
 bounds = mesh.GetBounds()
 centre = [0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.0]
 view.CameraFocalPoint = centre

@@ -9,9 +9,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pv_common import check_finite, dark_colour_bar, open_last_frame, white_view  # noqa: E402
-from paraview.simple import (ColorBy, GetColorTransferFunction, MergeBlocks, Render, ResetCamera,  # noqa: E402
-                             SaveScreenshot, Show)
+from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, white_view  # noqa: E402
+from paraview.simple import MergeBlocks, Render, ResetCamera, SaveScreenshot, Show  # noqa: E402
 
 CELL_ARRAYS = ["pressure_Pa", "density_kg_per_m3", "von_mises_Pa", "plastic_strain", "temperature_K",
                "jacobian_ratio", "time_step_ratio", "stress_yy_Pa"]
@@ -33,12 +32,7 @@ print("frames %d, last t = %.3e s, %d elements, plastic strain %.3f..%.3f, Jacob
 view = white_view(900, 900)
 display = Show(merged, view)
 display.SetRepresentationType("Surface With Edges")
-ColorBy(display, ("POINTS", "plastic_strain"))
-lut = GetColorTransferFunction("plastic_strain")
-lut.ApplyPreset("Viridis (matplotlib)", True)
-lut.RescaleTransferFunction(0.0, max(eps[1], 1e-6))
-display.SetScalarBarVisibility(view, True)
-dark_colour_bar(lut, view, "plastic strain")
+colour_by_plastic_strain([display], view, eps[1])
 bounds = data.GetBounds()
 three_d = bounds[5] - bounds[4] > 1e-12
 centre = [0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.5 * (bounds[4] + bounds[5])]

@@ -1,13 +1,13 @@
 """@file tests/pv_common.py
 @brief What the pvbatch scripts share: open a series at its last frame, check arrays are finite,
-a white render view, a readable colour bar.
+a white render view, a readable colour bar, the plastic-strain colouring.
 """
 import math
 import sys
 
 from paraview import servermanager
-from paraview.simple import (GetActiveViewOrCreate, GetAnimationScene, GetScalarBar, OpenDataFile,
-                             UpdatePipeline)
+from paraview.simple import (ColorBy, GetActiveViewOrCreate, GetAnimationScene, GetColorTransferFunction,
+                             GetScalarBar, OpenDataFile, UpdatePipeline)
 
 
 def open_last_frame(pvd):
@@ -57,3 +57,19 @@ def dark_colour_bar(lut, view, title, location=None):
     if location:
         bar.WindowLocation = location
     return bar
+
+
+def colour_by_plastic_strain(displays, view, top=None, location=None, fixed=False):
+    """Colour the displays by plastic strain on one Viridis scale (from 0 to `top`, if given; `fixed`:
+    kept there however the data change), the first display's colour bar shown."""
+    for display in displays:
+        ColorBy(display, ("POINTS", "plastic_strain"))
+    lut = GetColorTransferFunction("plastic_strain")
+    lut.ApplyPreset("Viridis (matplotlib)", True)
+    if fixed:
+        lut.AutomaticRescaleRangeMode = "Never"
+    if top is not None:
+        lut.RescaleTransferFunction(0.0, max(top, 1e-6))
+    displays[0].SetScalarBarVisibility(view, True)
+    dark_colour_bar(lut, view, "plastic strain", location)
+    return lut
