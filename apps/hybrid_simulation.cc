@@ -104,25 +104,25 @@ problems::Observables measure_hybrid(const problems::Scene& scene, const fem::So
   const auto walls = problems::build_walls<dim>(scene);
   if (walls.empty()) return {};
   const sph::Vec<dim> n = walls[0].normal.normalized();
-  double top = -std::numeric_limits<double>::infinity(), lo = -top, hi = top;
+  // (3D, as the FE bar's: the width along x, and the diameter about the wall point's normal line)
+  double top = -std::numeric_limits<double>::infinity(), lo = -top, hi = top, r_max = 0;
   auto add = [&](const sph::Vec<dim>& x, double half) {
     top = std::max(top, (x - walls[0].point).dot(n) + half);
-    if constexpr (dim == 2) {
-      const double across = x[0] * -n[1] + x[1] * n[0];
-      lo = std::min(lo, across - half);
-      hi = std::max(hi, across + half);
-    } else {
+    const double across = dim == 2 ? x[0] * -n[1] + x[1] * n[0] : x[0];
+    lo = std::min(lo, across - half);
+    hi = std::max(hi, across + half);
+    if constexpr (dim == 3) {
       const sph::Vec<dim> d = x - walls[0].point;
-      const double r = (d - d.dot(n) * n).norm();
-      hi = std::max(hi, r + half);
-      lo = std::min(lo, -r - half);
+      r_max = std::max(r_max, (d - d.dot(n) * n).norm() + half);
     }
   };
   for (std::size_t k = 0; k < solid.n_nodes(); ++k)
     if (solid.nodal_masses()[k] > 0) add(solid.positions()[k], 0.0);
   for (std::size_t i = 0; i < p.n_real; ++i)
     add(p.x[i], 0.5 * std::pow(p.m[i] / mats[std::size_t(p.material[i])].density, 1.0 / dim));
-  return {{"final_height_m", top}, {"final_width_m", hi - lo}};
+  problems::Observables out{{"final_height_m", top}, {"final_width_m", hi - lo}};
+  if constexpr (dim == 3) out.emplace_back("final_diameter_m", 2 * r_max);
+  return out;
 }
 
 template <int dim>

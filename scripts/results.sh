@@ -5,8 +5,8 @@
 #        and those of docs/fem.md (Johnson–Cook) and docs/hybrid.md (the conversion sweep).
 # usage: bash scripts/results.sh [BUILD_DIR [STAGE ...]]   (after the README's build command)
 # STAGEs (default: all, in this order): taylor bench_taylor fem bar3d penetration bench_penetration
-# bench_hybrid sweep johnson_cook study; `tables` runs none. (bar3d: the 3D Taylor bar as particles;
-# its FE row comes from the fem stage.) The tables are always rebuilt, from what
+# bench_hybrid sweep johnson_cook study; `tables` runs none. (bar3d: the 3D Taylor bar as particles
+# and as the hybrid; its FE row comes from the fem stage.) The tables are always rebuilt, from what
 # output/results holds: a stage re-runs its own part and leaves the others' outputs as they were.
 # A table whose outputs are not there (a fresh clone that ran one stage) is kept as
 # docs/results.md has it, between its <!-- NAME --> markers, and the script says so.
@@ -48,7 +48,7 @@ if want fem; then
   bash bench/fem.sh "$build" "$out/bench_fem" 2 > "$out/bench_fem.md"
 fi
 if want bar3d; then
-  scenes taylor_bar_3d sph asph
+  scenes taylor_bar_3d sph asph hybrid
   picture paraview_bar3d taylor_bar_3d_sph taylor_bar_3d_sph 0.00038
   picture paraview_bar3d taylor_bar_3d_asph taylor_bar_3d_asph 0.00038
   for variant in sph asph; do
@@ -134,9 +134,10 @@ bar3d = piece("bar3d", lambda: "\n".join([
     "| 3D Taylor bar, 200 m/s, t = 100 us | final height (cm) | foot diameter (cm) | particles | steps "
     "| wall (s) | energy error |",
     "|---|---|---|---|---|---|---|",
-    bar_row("taylor_bar_3d_fem", "**this code, FE** (800 hexahedra, 20 across)"),
+    bar_row("taylor_bar_3d_fem", "**this code, FE** (800 hexahedra)"),
     bar_row("taylor_bar_3d_sph", "**this code, SPH** (lattice 0.038 cm, 20 across)"),
     bar_row("taylor_bar_3d_asph", "**this code, ASPH** (lattice 0.038 cm)"),
+    bar_row("taylor_bar_3d_hybrid", "**this code, hybrid FE -> ASPH** (800 hexahedra, sub-cell interface)"),
     bar_row("taylor_bar_3d_sph_coarse", "this code, SPH, coarse (0.076 cm, 10 across; the test's)"),
     bar_row("taylor_bar_3d_asph_coarse", "this code, ASPH, coarse (0.076 cm; the test's)"),
 ]))

@@ -81,6 +81,17 @@ foreach(variant sph asph)
                        FIXTURES_SETUP taylor_bar_3d_particles LABELS regression TIMEOUT 600)
 endforeach()
 
+# the 3D hybrid bar (hybrid.prm: its elements convert into ASPH particles) and the FE bar, to 30 us
+foreach(variant fem hybrid)
+  add_test(NAME run_taylor_bar_3d_${variant}_30us
+           COMMAND impact run ${PROJECT_SOURCE_DIR}/problems/taylor_bar_3d/${variant}.prm
+                   --output ${IMPACT_TEST_OUTPUT}/taylor_bar_3d_${variant}_30us --quiet
+                   --set "Variant=${variant}_30us" --set "Output/Write frames=false"
+                   --set "Time/End time=3e-5")
+  set_tests_properties(run_taylor_bar_3d_${variant}_30us PROPERTIES
+                       FIXTURES_SETUP taylor_bar_3d_30us LABELS regression TIMEOUT 600)
+endforeach()
+
 add_executable(regression_tests test_regression.cc)
 target_link_libraries(regression_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 add_test(NAME regression_taylor_plate_sph COMMAND regression_tests --gtest_filter=TaylorPlate.Sph*)
@@ -106,7 +117,7 @@ set_tests_properties(regression_taylor_plate_jc PROPERTIES FIXTURES_REQUIRED tay
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
 add_test(NAME regression_taylor_bar_3d COMMAND regression_tests --gtest_filter=TaylorBar3d.*)
 set_tests_properties(regression_taylor_bar_3d PROPERTIES
-                     FIXTURES_REQUIRED "taylor_bar_3d_fem;taylor_bar_3d_particles"
+                     FIXTURES_REQUIRED "taylor_bar_3d_fem;taylor_bar_3d_particles;taylor_bar_3d_30us"
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
 add_test(NAME regression_taylor_plate_asph COMMAND regression_tests --gtest_filter=TaylorPlate.Asph*)
 set_tests_properties(regression_taylor_plate_asph PROPERTIES FIXTURES_REQUIRED taylor_plate_asph

@@ -238,3 +238,31 @@ TEST(TaylorBar3d, ParticlesAndMeshAgree) {
     EXPECT_NEAR(d, d_fem, dx);
   }
 }
+
+TEST(TaylorBar3d, HybridFootFollowsTheMesh) {
+  // The 3D hybrid bar at 30 us (192 of its 800 elements converted into 8 ASPH particles each,
+  // the interface the live elements' sub-cells) against the FE bar at 30 us: the same height to
+  // 1 %, the foot diameter within one spacing of the coarse particle bar (0.076 cm). Measured:
+  // 2.109 x 1.302 against 2.109 x 1.333 cm; with the nodes as interface points the foot came out
+  // 1.118 cm, 16 % narrow (docs/hybrid.md), which this bound refuses.
+  const auto fem = summary("taylor_bar_3d_fem_30us"), hyb = summary("taylor_bar_3d_hybrid_30us");
+  for (const auto* s : {&fem, &hyb}) {
+    EXPECT_EQ((*s)["status"], "completed");
+    EXPECT_NEAR((*s)["run"]["end_time_s"].get<double>(), 3e-5, 1e-12);
+  }
+  const auto& k = hyb["coupling"];
+  EXPECT_GT(k["conversions"].get<long>(), 0);
+  EXPECT_LT(k["conversion_mass_rel"].get<double>(), 1e-12);
+  EXPECT_LT(k["conversion_momentum_rel"].get<double>(), 1e-12);
+  EXPECT_LT(k["conversion_energy_rel"].get<double>(), 1e-12);
+  EXPECT_LT(hyb["conservation"]["energy_rel"].get<double>(), 1e-4);
+  const double h = hyb["observables"]["final_height_m"],
+               h_fem = fem["observables"]["final_height_m"];
+  const double d = hyb["observables"]["final_diameter_m"],
+               d_fem = fem["observables"]["final_diameter_m"];
+  std::printf(
+      "hybrid: height %.4f cm (FE %.4f), foot diameter %.4f cm (FE %.4f), %ld conversions\n",
+      100 * h, 100 * h_fem, 100 * d, 100 * d_fem, k["conversions"].get<long>());
+  EXPECT_NEAR(h, h_fem, 0.01 * h_fem);
+  EXPECT_NEAR(d, d_fem, 0.00076);
+}
