@@ -116,8 +116,9 @@ void declare_body(ParameterHandler& ph) {
   ph.declare_entry("Size", "1, 1", doubles(), "block: edge lengths [m]");
   ph.declare_entry("Particles", "10, 10", Patterns::List(Patterns::Integer(1, 100000), 1, 3, ","),
                    "block of particles: particles along each axis (a meshed block uses Elements)");
-  ph.declare_entry("Centre", "0, 0", doubles(), "disc: centre [m]");
-  ph.declare_entry("Radius", "0", Patterns::Double(0), "disc: radius [m]");
+  ph.declare_entry("Centre", "0, 0", doubles(),
+                   "disc: centre; cylinder: centre of its lower end [m]");
+  ph.declare_entry("Radius", "0", Patterns::Double(0), "disc, cylinder: radius [m]");
   ph.declare_entry("Spacing", "0", Patterns::Double(0),
                    "disc: ring spacing; cylinder of particles: lattice spacing [m]");
   ph.declare_entry("Length", "0", Patterns::Double(0), "cylinder: length along y [m]; Centre is its lower end");

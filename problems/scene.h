@@ -25,9 +25,9 @@ struct BodySpec {
   std::vector<double> lower_corner; ///< block: corner with the smallest coordinates [m]
   std::vector<double> size;         ///< block: edge lengths [m]
   std::vector<int> counts;          ///< block: particles per direction
-  std::vector<double> centre;       ///< disc: centre [m]
-  double radius = 0;                ///< disc: radius [m]
-  double spacing = 0; ///< disc: ring spacing; cylinder of particles: lattice spacing [m]
+  std::vector<double> centre;       ///< disc: centre; cylinder: centre of its lower end [m]
+  double radius = 0;                ///< disc, cylinder: radius [m]
+  double spacing = 0;               ///< disc: ring spacing; particle cylinder: lattice spacing [m]
   double length = 0;                ///< cylinder: length along y [m] (centre: of its lower end)
   std::vector<int> elements;        ///< FE: elements per axis (block), axial subdivisions (cylinder)
   int refinements = 0;              ///< FE: global refinements of that mesh
