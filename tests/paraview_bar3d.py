@@ -11,8 +11,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, white_view  # noqa: E402
-from paraview.simple import Calculator, Render, ResetCamera, SaveScreenshot, Show, Threshold  # noqa: E402
+from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, save_fitted, white_view  # noqa: E402
+from paraview.simple import Calculator, Show, Threshold  # noqa: E402
 
 pvd, png, dx = sys.argv[1], sys.argv[2], float(sys.argv[3])
 reader, data, last = open_last_frame(pvd)
@@ -53,11 +53,4 @@ display.SetRepresentationType("Points")
 display.PointSize = 9
 display.RenderPointsAsSpheres = 1
 colour_by_plastic_strain([display], view, eps[1])
-view.CameraParallelProjection = 1
-view.CameraPosition = [0, 0.011, 0.08]
-view.CameraFocalPoint = [0, 0.011, 0]
-view.CameraViewUp = [0, 1, 0]
-ResetCamera(view)
-Render(view)
-SaveScreenshot(png, view, ImageResolution=[900, 900])
-print("wrote " + png)
+save_fitted(view, png, [0, 0.011, 0], [0, 0.011, 0.08], parallel=True)

@@ -8,8 +8,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, white_view  # noqa: E402
-from paraview.simple import Render, ResetCamera, SaveScreenshot, Show  # noqa: E402
+from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, save_fitted, white_view  # noqa: E402
+from paraview.simple import Show  # noqa: E402
 
 REQUIRED = ["density_kg_per_m3", "pressure_Pa", "velocity_m_per_s", "deviatoric_stress_Pa", "von_mises_Pa",
             "plastic_strain", "internal_energy_J_per_kg", "smoothing_length_m", "material"]
@@ -29,10 +29,4 @@ display.SetRepresentationType("Points")
 display.PointSize = 6
 display.RenderPointsAsSpheres = 1
 colour_by_plastic_strain([display], view, eps[1])
-view.CameraPosition = [0, 0.011, 0.08]
-view.CameraFocalPoint = [0, 0.011, 0]
-view.CameraViewUp = [0, 1, 0]
-ResetCamera(view)
-Render(view)
-SaveScreenshot(png, view, ImageResolution=[900, 900])
-print("wrote " + png)
+save_fitted(view, png, [0, 0.011, 0], [0, 0.011, 0.08])

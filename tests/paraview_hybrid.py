@@ -9,9 +9,9 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, white_view  # noqa: E402
+from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, save_fitted, white_view  # noqa: E402
 from paraview import servermanager  # noqa: E402
-from paraview.simple import ExtractBlock, MergeBlocks, Render, ResetCamera, SaveScreenshot, Show  # noqa: E402
+from paraview.simple import ExtractBlock, MergeBlocks, Show  # noqa: E402
 
 pvd, png = sys.argv[1], sys.argv[2]
 reader, data, last = open_last_frame(pvd)
@@ -49,10 +49,4 @@ dots.RenderPointsAsSpheres = 1
 colour_by_plastic_strain([shown, dots], view, eps_hi, fixed=True)
 bounds = mesh.GetBounds()
 centre = [0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.0]
-view.CameraFocalPoint = centre
-view.CameraPosition = [centre[0], centre[1], 0.08]
-view.CameraViewUp = [0, 1, 0]
-ResetCamera(view)
-Render(view)
-SaveScreenshot(png, view, ImageResolution=[900, 900])
-print("wrote " + png)
+save_fitted(view, png, centre, [centre[0], centre[1], 0.08])

@@ -9,8 +9,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, white_view  # noqa: E402
-from paraview.simple import MergeBlocks, Render, ResetCamera, SaveScreenshot, Show  # noqa: E402
+from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, save_fitted, white_view  # noqa: E402
+from paraview.simple import MergeBlocks, Show  # noqa: E402
 
 CELL_ARRAYS = ["pressure_Pa", "density_kg_per_m3", "von_mises_Pa", "plastic_strain", "temperature_K",
                "jacobian_ratio", "time_step_ratio", "stress_yy_Pa"]
@@ -36,11 +36,5 @@ colour_by_plastic_strain([display], view, eps[1])
 bounds = data.GetBounds()
 three_d = bounds[5] - bounds[4] > 1e-12
 centre = [0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.5 * (bounds[4] + bounds[5])]
-view.CameraFocalPoint = centre
-view.CameraPosition = ([centre[0] + 0.05, centre[1] + 0.03, centre[2] + 0.06] if three_d
-                       else [centre[0], centre[1], 0.08])
-view.CameraViewUp = [0, 1, 0]
-ResetCamera(view)
-Render(view)
-SaveScreenshot(png, view, ImageResolution=[900, 900])
-print("wrote " + png)
+save_fitted(view, png, centre, ([centre[0] + 0.05, centre[1] + 0.03, centre[2] + 0.06] if three_d
+                                 else [centre[0], centre[1], 0.08]))

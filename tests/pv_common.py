@@ -1,13 +1,14 @@
 """@file tests/pv_common.py
 @brief What the pvbatch scripts share: open a series at its last frame, check arrays are finite,
-a white render view, a readable colour bar, the plastic-strain colouring.
+a white render view, a readable colour bar, the plastic-strain colouring, a fitted picture.
 """
 import math
 import sys
 
 from paraview import servermanager
 from paraview.simple import (ColorBy, GetActiveViewOrCreate, GetAnimationScene, GetColorTransferFunction,
-                             GetScalarBar, OpenDataFile, UpdatePipeline)
+                             GetScalarBar, OpenDataFile, Render, ResetCamera, SaveScreenshot,
+                             UpdatePipeline)
 
 
 def open_last_frame(pvd):
@@ -73,3 +74,16 @@ def colour_by_plastic_strain(displays, view, top=None, location=None, fixed=Fals
     displays[0].SetScalarBarVisibility(view, True)
     dark_colour_bar(lut, view, "plastic strain", location)
     return lut
+
+
+def save_fitted(view, png, focal, position, parallel=False):
+    """Look from `position` at `focal` (y up; a parallel projection if asked), fit the camera to
+    what is shown, and write the picture at the view's size."""
+    view.CameraParallelProjection = 1 if parallel else 0
+    view.CameraPosition = position
+    view.CameraFocalPoint = focal
+    view.CameraViewUp = [0, 1, 0]
+    ResetCamera(view)
+    Render(view)
+    SaveScreenshot(png, view, ImageResolution=list(view.ViewSize))
+    print("wrote " + png)
