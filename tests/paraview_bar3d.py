@@ -11,8 +11,9 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, save_fitted, white_view  # noqa: E402
-from paraview.simple import Calculator, Show, Threshold  # noqa: E402
+from pv_common import (check_finite, colour_by_plastic_strain, open_last_frame,  # noqa: E402
+                       save_fitted, show_points, white_view)
+from paraview.simple import Calculator, Threshold  # noqa: E402
 
 pvd, png, dx = sys.argv[1], sys.argv[2], float(sys.argv[3])
 reader, data, last = open_last_frame(pvd)
@@ -48,9 +49,6 @@ except AttributeError:
     slab.ThresholdRange = [-dx, dx]
 
 view = white_view(900, 900)
-display = Show(slab, view)
-display.SetRepresentationType("Points")
-display.PointSize = 9
-display.RenderPointsAsSpheres = 1
+display = show_points(slab, view, 9)
 colour_by_plastic_strain([display], view, eps[1])
 save_fitted(view, png, [0, 0.011, 0], [0, 0.011, 0.08], parallel=True)

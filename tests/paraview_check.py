@@ -8,8 +8,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, save_fitted, white_view  # noqa: E402
-from paraview.simple import Show  # noqa: E402
+from pv_common import (check_finite, colour_by_plastic_strain, open_last_frame,  # noqa: E402
+                       save_fitted, show_points, white_view)
 
 REQUIRED = ["density_kg_per_m3", "pressure_Pa", "velocity_m_per_s", "deviatoric_stress_Pa", "von_mises_Pa",
             "plastic_strain", "internal_energy_J_per_kg", "smoothing_length_m", "material"]
@@ -24,9 +24,6 @@ print("frames %d, last t = %.3e s, %d particles, plastic strain %.3f..%.3f"
       % (len(reader.TimestepValues), last, data.GetNumberOfPoints(), eps[0], eps[1]))
 
 view = white_view(900, 900)
-display = Show(reader, view)
-display.SetRepresentationType("Points")
-display.PointSize = 6
-display.RenderPointsAsSpheres = 1
+display = show_points(reader, view, 6)
 colour_by_plastic_strain([display], view, eps[1])
 save_fitted(view, png, [0, 0.011, 0], [0, 0.011, 0.08])

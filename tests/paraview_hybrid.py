@@ -9,7 +9,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, save_fitted, white_view  # noqa: E402
+from pv_common import (check_finite, colour_by_plastic_strain, open_last_frame,  # noqa: E402
+                       save_fitted, show_points, white_view)
 from paraview import servermanager  # noqa: E402
 from paraview.simple import ExtractBlock, MergeBlocks, Show  # noqa: E402
 
@@ -42,10 +43,7 @@ eps_hi = max(mesh.GetPointData().GetArray("plastic_strain").GetRange()[1],
              particles.GetPointData().GetArray("plastic_strain").GetRange()[1], 1e-6)
 shown = Show(parts[1][0], view)
 shown.SetRepresentationType("Surface With Edges")
-dots = Show(parts[0][0], view)
-dots.SetRepresentationType("Points")
-dots.PointSize = 4
-dots.RenderPointsAsSpheres = 1
+dots = show_points(parts[0][0], view, 4)
 colour_by_plastic_strain([shown, dots], view, eps_hi, fixed=True)
 bounds = mesh.GetBounds()
 centre = [0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.0]

@@ -9,7 +9,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pv_common import check_finite, colour_by_plastic_strain, open_last_frame, save_fitted, white_view  # noqa: E402
+from pv_common import (check_finite, colour_by_plastic_strain, open_last_frame,  # noqa: E402
+                       save_fitted, white_view)
 from paraview.simple import MergeBlocks, Show  # noqa: E402
 
 CELL_ARRAYS = ["pressure_Pa", "density_kg_per_m3", "von_mises_Pa", "plastic_strain", "temperature_K",

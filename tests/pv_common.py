@@ -1,13 +1,14 @@
 """@file tests/pv_common.py
 @brief What the pvbatch scripts share: open a series at its last frame, check arrays are finite,
-a white render view, a readable colour bar, the plastic-strain colouring, a fitted picture.
+a white render view, particles as spheres, a readable colour bar, the plastic-strain colouring, a
+fitted picture.
 """
 import math
 import sys
 
 from paraview import servermanager
 from paraview.simple import (ColorBy, GetActiveViewOrCreate, GetAnimationScene, GetColorTransferFunction,
-                             GetScalarBar, OpenDataFile, Render, ResetCamera, SaveScreenshot,
+                             GetScalarBar, OpenDataFile, Render, ResetCamera, SaveScreenshot, Show,
                              UpdatePipeline)
 
 
@@ -47,6 +48,15 @@ def white_view(width, height):
         pass
     view.Background = [1, 1, 1]
     return view
+
+
+def show_points(source, view, size):
+    """Show a particle set as spheres of `size` pixels."""
+    display = Show(source, view)
+    display.SetRepresentationType("Points")
+    display.PointSize = size
+    display.RenderPointsAsSpheres = 1
+    return display
 
 
 def dark_colour_bar(lut, view, title, location=None):
