@@ -126,7 +126,8 @@ problems::Observables measure_hybrid(const problems::Scene& scene, const fem::So
 }
 
 template <int dim>
-void HybridSimulation<dim>::fill_summary(long steps, double t, double wall_s, double pairs) {
+void HybridSimulation<dim>::fill_summary(long steps, double t, double wall_s, double pairs,
+                                         double element_updates) {
   const auto now = hybrid_->totals();
   auto& s = summary_;
   fill_run(s, scene_, dim, steps, t, wall_s);
@@ -135,7 +136,7 @@ void HybridSimulation<dim>::fill_summary(long steps, double t, double wall_s, do
   s.list_builds = particles_->list_builds();
   s.elements = solid_->n_cells();
   s.nodes = solid_->n_nodes();
-  s.element_updates_per_s = 0;
+  s.element_updates_per_s = wall_s > 0 ? element_updates / wall_s : 0.0;
   fill_conservation(s, initial_, now);
   s.walls_energy_rel = (now.walls - initial_.walls) / std::abs(initial_.total());
   s.hybrid = true;
@@ -206,7 +207,8 @@ void HybridSimulation<dim>::run() {
   };
   io::Progress progress(scene_.quiet, scene_.end_time);
 
-  double t = 0, pairs = 0;
+  double t = 0, pairs = 0,
+         element_updates = 0; // (the live elements' updates, summed over the steps)
   long step = 0, last_frame = -1;
   std::size_t logged = 0;
   std::ostringstream history;
@@ -266,6 +268,7 @@ void HybridSimulation<dim>::run() {
     double& t;
     long& step;
     double& pairs;
+    double& element_updates;
     long& last_frame;
     std::size_t& logged;
     std::ostringstream& history;
@@ -283,6 +286,7 @@ void HybridSimulation<dim>::run() {
     void advance(double dt, double t_new, long step_new) {
       sim.hybrid_->advance(dt, t_new, step_new);
       pairs += double(sim.particles_->pair_interactions());
+      element_updates += double(sim.solid_->n_alive());
     }
     void check() const {
       sim.solid_->check_finite();
@@ -326,7 +330,7 @@ void HybridSimulation<dim>::run() {
     void hold() { held = state(); }
     std::size_t count() const { return sim.particles_->n_real() + sim.solid_->n_alive(); }
     void summary(const std::string& why) {
-      sim.fill_summary(step, t, wall(), pairs);
+      sim.fill_summary(step, t, wall(), pairs, element_updates);
       sim.summary_.status = "error: " + why;
       io::write_summary(summary_path, sim.summary_);
     }
@@ -339,13 +343,13 @@ void HybridSimulation<dim>::run() {
       try_to([&] { checkpoint(); });
       try_to([&] { summary(why); });
     }
-  } model{*this,  t,           step,         pairs,       last_frame, logged, history,
-          writer, summary_path, history_name, mesh_prefix, wall};
+  } model{*this,   t,      step,         pairs,        element_updates, last_frame, logged,
+          history, writer, summary_path, history_name, mesh_prefix,     wall};
 
   model.frame();
   step_to_end(scene_, model, t, step, progress, summary_.step_limits);
   io::write_atomically((dir / "conversions.csv").string(), conversion_table(hybrid_->log()));
-  fill_summary(step, t, wall(), pairs);
+  fill_summary(step, t, wall(), pairs, element_updates);
   io::write_summary(summary_path, summary_);
 }
 

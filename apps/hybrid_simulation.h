@@ -30,7 +30,7 @@ class HybridSimulation {
   const io::RunSummary& summary() const { return summary_; }
 
  private:
-  void fill_summary(long steps, double t, double wall_s, double pairs);
+  void fill_summary(long steps, double t, double wall_s, double pairs, double element_updates);
 
   problems::Scene scene_;
   std::string effective_prm_;

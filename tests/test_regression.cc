@@ -154,6 +154,11 @@ TEST(TaylorPlate, HybridShapeWithinTheIssueBounds) {
   EXPECT_LT(conversions, 1340); // the upper plate stays a mesh
   EXPECT_EQ(s["run"]["particles"].get<long>(), 4 * conversions);
   EXPECT_EQ(k["elements_alive"].get<long>() + conversions, 1340);
+  // the element updates a step: between the elements left at the end and the whole mesh
+  const double per_step = s["run"]["element_updates_per_s"].get<double>() *
+                          s["run"]["wall_s"].get<double>() / s["run"]["steps"].get<double>();
+  EXPECT_GE(per_step, k["elements_alive"].get<double>() * (1 - 1e-12));
+  EXPECT_LE(per_step, 1340 * (1 + 1e-12));
   // every conversion moved mass, momentum and energy exactly (relative 1e-12)
   EXPECT_LT(k["conversion_mass_rel"].get<double>(), 1e-12);
   EXPECT_LT(k["conversion_momentum_rel"].get<double>(), 1e-12);
