@@ -7,3 +7,5 @@ if(TARGET CLI11::CLI11)
   target_link_libraries(impact PRIVATE CLI11::CLI11)
 endif()
 set_target_properties(impact PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# `impact list` lists the source tree's scenes when run outside it
+target_compile_definitions(impact PRIVATE IMPACT_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")

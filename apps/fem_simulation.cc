@@ -180,6 +180,14 @@ problems::Observables measure_fem(const problems::Scene& scene, const fem::Solid
 }
 
 template <int dim>
+Preview FemSimulation<dim>::preview() {
+  solid_->initialise();
+  const auto v = solid_->stable_time_step();
+  return {0,    solid_->n_cells(), solid_->n_nodes(),
+          v.dt, v.reason,          "element " + std::to_string(v.index)};
+}
+
+template <int dim>
 void FemSimulation<dim>::fill_summary(long steps, double t, double wall_s) {
   const auto now = solid_->totals();
   fill_run(summary_, scene_, dim, steps, t, wall_s);

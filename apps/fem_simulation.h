@@ -5,6 +5,7 @@
  */
 #pragma once
 
+#include "apps/preview.h"
 #include "fem/solid.h"
 #include "io/summary.h"
 #include "problems/scene.h"
@@ -21,6 +22,9 @@ class FemSimulation {
 
   /// Step to the end time; throws RunError after writing a last frame if an element fails.
   void run();
+
+  /// Set up the initial state (as run() does, writing nothing) and report it.
+  Preview preview();
 
   const fem::Solid<dim>& solid() const { return *solid_; }
   const io::RunSummary& summary() const { return summary_; }

@@ -79,6 +79,24 @@ HybridSimulation<dim>::HybridSimulation(const problems::Scene& scene, std::strin
 }
 
 template <int dim>
+void HybridSimulation<dim>::initialise() {
+  hybrid_->initialise();
+  if (scene_.coupling.convert_at_start) {
+    std::vector<std::size_t> all(solid_->n_cells());
+    for (std::size_t c = 0; c < all.size(); ++c)
+      all[c] = c;
+    hybrid_->convert_elements(all, 0.0, 0, "at start");
+  }
+}
+
+template <int dim>
+Preview HybridSimulation<dim>::preview() {
+  initialise();
+  const auto v = hybrid_->stable_time_step();
+  return {particles_->n_real(), solid_->n_alive(), solid_->n_nodes(), v.dt, v.reason, v.where};
+}
+
+template <int dim>
 problems::Observables measure_hybrid(const problems::Scene& scene, const fem::Solid<dim>& solid,
                                      const sph::ParticleSystem<dim>& particles) {
   const auto& p = particles.particles();
@@ -216,13 +234,7 @@ void HybridSimulation<dim>::run() {
              "interface_work_J,dt_s,dt_limit,dt_where\n";
   std::string history_name = "history.csv", prefix = "particles", mesh_prefix = "mesh";
 
-  hybrid_->initialise();
-  if (scene_.coupling.convert_at_start) {
-    std::vector<std::size_t> all(solid_->n_cells());
-    for (std::size_t c = 0; c < all.size(); ++c)
-      all[c] = c;
-    hybrid_->convert_elements(all, 0.0, 0, "at start");
-  }
+  initialise();
   if (!scene_.restart_file.empty()) {
     const auto c = io::read_hybrid_checkpoint<dim>(scene_.restart_file);
     io::expect_checkpoint_of(c, scene_.restart_file, scene_.name,

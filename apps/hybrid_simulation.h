@@ -7,6 +7,7 @@
  */
 #pragma once
 
+#include "apps/preview.h"
 #include "coupling/hybrid.h"
 #include "io/summary.h"
 #include "problems/scene.h"
@@ -24,12 +25,17 @@ class HybridSimulation {
   /// Step to the end time; throws RunError after writing a last frame if the state goes bad.
   void run();
 
+  /// Set up the initial state (as run() does, writing nothing) and report it.
+  Preview preview();
+
   const fem::Solid<dim>& solid() const { return *solid_; }
   const sph::ParticleSystem<dim>& particles() const { return *particles_; }
   const coupling::Hybrid<dim>& coupling() const { return *hybrid_; }
   const io::RunSummary& summary() const { return summary_; }
 
  private:
+  /// The initial state: the coupling's set-up and the conversions at the start, if any.
+  void initialise();
   void fill_summary(long steps, double t, double wall_s, double pairs, double element_updates);
 
   problems::Scene scene_;

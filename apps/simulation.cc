@@ -24,6 +24,7 @@
 #include <functional>
 #include <sstream>
 #include <type_traits>
+#include <utility>
 
 namespace app {
 
@@ -35,6 +36,13 @@ Simulation<dim>::Simulation(const problems::Scene& scene, std::string effective_
   system_ = std::make_unique<sph::ParticleSystem<dim>>(
       scene_.materials, scene_.sph, problems::build_walls<dim>(scene_),
       problems::build_particles<dim>(scene_));
+}
+
+template <int dim>
+Preview Simulation<dim>::preview() {
+  system_->initialise();
+  const auto v = system_->stable_time_step();
+  return {system_->n_real(), 0, 0, v.dt, v.reason, "particle " + std::to_string(v.index)};
 }
 
 template <int dim>
@@ -151,29 +159,27 @@ void Simulation<dim>::run() {
 
 namespace {
 
-/// Run `Sim<dim>` on the scene; `Sim` exists in the dimensions of `dims`.
-template <template <int> class Sim, int... dims>
-io::RunSummary run_in(const problems::Scene& scene, const std::string& prm, const char* method) {
-  io::RunSummary out;
-  bool ran = false;
+/// `use(sim)` on a `Sim<dim>` made for the scene; `Sim` exists in the dimensions of `dims`.
+template <template <int> class Sim, int... dims, class Use>
+auto in_dim(const problems::Scene& scene, const std::string& prm, const char* method, Use use) {
+  decltype(use(std::declval<Sim<2>&>())) out{};
+  bool made = false;
   auto one = [&](auto d) {
     if (scene.dim != decltype(d)::value) return;
     Sim<decltype(d)::value> sim(scene, prm);
-    sim.run();
-    out = sim.summary();
-    ran = true;
+    out = use(sim);
+    made = true;
   };
   (one(std::integral_constant<int, dims>{}), ...);
-  if (!ran)
+  if (!made)
     throw std::invalid_argument(scene.file + ": Method = " + method + " needs Dimension = 2 or 3");
   return out;
 }
 
-} // namespace
-
-io::RunSummary run_scene(const problems::Scene& scene, const std::string& effective_prm) {
-  // A state error that escapes the run loop (which turns its own into RunError) is the initial
-  // state's: bad input, named as such.
+/// `use(sim)` on the scene's simulation (particles, FE or hybrid). A state error that escapes
+/// (the run loop turns its own into RunError) is the initial state's: bad input, named as such.
+template <class Use>
+auto with_simulation(const problems::Scene& scene, const std::string& prm, Use use) {
   auto initial = [&](const char* what) {
     return io::ParameterError(
         scene.file + ": the initial state: " + what +
@@ -183,11 +189,11 @@ io::RunSummary run_scene(const problems::Scene& scene, const std::string& effect
   try {
     switch (scene.method) {
     case problems::Method::fem:
-      return run_in<FemSimulation, 2, 3>(scene, effective_prm, "fem");
+      return in_dim<FemSimulation, 2, 3>(scene, prm, "fem", use);
     case problems::Method::hybrid:
-      return run_in<HybridSimulation, 2, 3>(scene, effective_prm, "hybrid");
+      return in_dim<HybridSimulation, 2, 3>(scene, prm, "hybrid", use);
     default:
-      return run_in<Simulation, 1, 2, 3>(scene, effective_prm, "sph");
+      return in_dim<Simulation, 1, 2, 3>(scene, prm, "sph", use);
     }
   } catch (const materials::NonPhysicalState& e) {
     throw initial(e.what());
@@ -196,6 +202,20 @@ io::RunSummary run_scene(const problems::Scene& scene, const std::string& effect
   } catch (const fem::ElementError& e) {
     throw initial(e.what());
   }
+}
+
+} // namespace
+
+io::RunSummary run_scene(const problems::Scene& scene, const std::string& effective_prm) {
+  return with_simulation(scene, effective_prm, [](auto& sim) {
+    sim.run();
+    return sim.summary();
+  });
+}
+
+Preview check_scene(const problems::Scene& scene) {
+  if (scene.threads > 0) omp_set_num_threads(scene.threads);
+  return with_simulation(scene, "", [](auto& sim) { return sim.preview(); });
 }
 
 template class Simulation<1>;

@@ -5,6 +5,7 @@
  */
 #pragma once
 
+#include "apps/preview.h"
 #include "io/summary.h"
 #include "problems/scene.h"
 #include "sph/particle_system.h"
@@ -36,6 +37,9 @@ public:
   /// Step to the end time; throws RunError after writing a last frame if the state goes bad.
   void run();
 
+  /// Set up the initial state (as run() does, writing nothing) and report it.
+  Preview preview();
+
   const sph::ParticleSystem<dim>& system() const { return *system_; }
   const io::RunSummary& summary() const { return summary_; }
 
@@ -51,5 +55,8 @@ private:
 
 /// Run a scene of any dimension; returns its summary.
 io::RunSummary run_scene(const problems::Scene& scene, const std::string& effective_prm = "");
+
+/// Set a scene up as run_scene would, without stepping or writing anything; what it built.
+Preview check_scene(const problems::Scene& scene);
 
 } // namespace app

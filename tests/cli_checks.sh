@@ -8,12 +8,12 @@ impact=$1 src=$2 work=$3
 scene=$src/problems/taylor_plate/sph.prm
 rm -rf "$work" && mkdir -p "$work"
 fail=0 passed=0
-check() { # name, expected exit code, grep pattern for stderr, command...
+check() { # name, expected exit code, grep pattern for stderr ("": any), command...
   local name=$1 code=$2 pattern=$3; shift 3
   "$@" > "$work/$name.out" 2> "$work/$name.err"
   local got=$?
   if [ "$got" -ne "$code" ]; then echo "FAIL $name: exit $got, expected $code"; cat "$work/$name.err"; fail=1; return; fi
-  if ! grep -q -- "$pattern" "$work/$name.err"; then echo "FAIL $name: stderr lacks '$pattern'"; cat "$work/$name.err"; fail=1; return; fi
+  if [ -n "$pattern" ] && ! grep -q -- "$pattern" "$work/$name.err"; then echo "FAIL $name: stderr lacks '$pattern'"; cat "$work/$name.err"; fail=1; return; fi
   echo "ok   $name"; passed=$((passed + 1))
 }
 check missing_scene 2 "no_such_scene.prm" "$impact" run "$work/no_such_scene.prm"
@@ -209,5 +209,26 @@ if grep -q '"status": "completed"' "$work/interrupted/summary.json"; then
 else
   echo "FAIL sigint_restart_completes"; fail=1
 fi
+# `impact list`: every scene file of the source tree reads; a broken one is named, exit 2
+expect_out() { # name, pattern, file
+  if grep -q -- "$2" "$3"; then echo "ok   $1"; passed=$((passed + 1)); else echo "FAIL $1: no '$2' in $3"; cat "$3"; fail=1; fi
+}
+check list_scenes 0 "" "$impact" list "$src/problems"
+expect_out list_names_the_hybrid_plate "taylor_plate/hybrid.prm *hybrid *2 " "$work/list_scenes.out"
+mkdir -p "$work/scenes"
+cp "$scene" "$work/scenes/good.prm"
+sed 's/set CFL = .*/set CFL = 9/' "$scene" > "$work/scenes/bad.prm"
+check list_broken_scene 2 "1 of 2 scene files do not read" "$impact" list "$work/scenes"
+expect_out list_names_the_broken_file "bad.prm *error: .*CFL" "$work/list_broken_scene.out"
+# `impact check`: sets the scene up and reports it, writes nothing
+check check_hybrid 0 "" "$impact" check "$src/problems/taylor_plate/hybrid.prm" \
+  --set "Output/Directory=$work/check_out"
+expect_out check_counts_the_mesh "1340 elements, 1428 nodes" "$work/check_hybrid.out"
+expect_out check_gives_the_first_step "first step .* s (element CFL, element" "$work/check_hybrid.out"
+check check_particles 0 "" "$impact" check "$scene" --set "Output/Directory=$work/check_out"
+expect_out check_counts_the_particles "1340 particles, 0 elements" "$work/check_particles.out"
+if [ ! -e "$work/check_out" ]; then echo "ok   check_writes_nothing"; passed=$((passed + 1)); else echo "FAIL check_writes_nothing"; fail=1; fi
+check check_bad_override 2 "CFL" "$impact" check "$scene" --set "Time/CFL=9"
+
 echo "$passed passed, $fail failed"
 exit $fail
