@@ -229,6 +229,20 @@ check check_particles 0 "" "$impact" check "$scene" --set "Output/Directory=$wor
 expect_out check_counts_the_particles "1340 particles, 0 elements" "$work/check_particles.out"
 if [ ! -e "$work/check_out" ]; then echo "ok   check_writes_nothing"; passed=$((passed + 1)); else echo "FAIL check_writes_nothing"; fail=1; fi
 check check_bad_override 2 "CFL" "$impact" check "$scene" --set "Time/CFL=9"
+# every scene of the source tree sets up (bodies, walls, mesh, initial state) with a finite step
+bad_setups=0 setups=0
+while IFS= read -r f; do
+  setups=$((setups + 1))
+  if ! "$impact" check "$f" > "$work/setup.out" 2> "$work/setup.err" \
+     || ! grep -q "first step [0-9][-+.0-9e]* s" "$work/setup.out"; then
+    echo "FAIL check $f"; cat "$work/setup.err" "$work/setup.out"; bad_setups=$((bad_setups + 1))
+  fi
+done < <(find "$src/problems" -name '*.prm' | sort)
+if [ "$bad_setups" -eq 0 ] && [ "$setups" -gt 20 ]; then
+  echo "ok   every_scene_sets_up ($setups)"; passed=$((passed + 1))
+else
+  echo "FAIL every_scene_sets_up: $bad_setups of $setups"; fail=1
+fi
 
 echo "$passed passed, $fail failed"
 exit $fail
