@@ -115,6 +115,18 @@ void NeighbourSearch<dim>::search(const std::vector<Vec<dim>>& x, std::size_t n_
     sorted_r_[k] = radii[sorted_[k].second];
     position[std::size_t(sorted_[k].second)] = k;
   }
+  // the queried points alone, for the points that are not queried: they only add themselves to
+  // the lists of queried points that do not reach them
+  query_sorted_.clear();
+  query_x_.clear();
+  query_r_.clear();
+  if (n_query < n)
+    for (std::size_t k = 0; k < n; ++k)
+      if (std::size_t(sorted_[k].second) < n_query) {
+        query_sorted_.push_back(sorted_[k]);
+        query_x_.push_back(sorted_x_[k]);
+        query_r_.push_back(sorted_r_[k]);
+      }
   // occupied cells: [cell_begin_[c], cell_begin_[c + 1]) in sorted_
   cell_begin_.clear();
   for (std::size_t k = 0; k < n; ++k)
@@ -141,32 +153,54 @@ void NeighbourSearch<dim>::search(const std::vector<Vec<dim>>& x, std::size_t n_
       double r_cell = 0;
       for (std::size_t a = first; a < last; ++a) r_cell = std::max(r_cell, sorted_r_[a]);
       const std::int64_t reach = std::int64_t(std::ceil(r_cell * inv));
-      // the rows of cells within `reach` of home, in increasing key order
-      std::vector<std::pair<std::size_t, std::size_t>> runs;
-      std::array<std::int64_t, dim> offset;
-      offset.fill(-reach);
-      while (true) {
-        std::array<std::int64_t, dim> lo_c = home, hi_c = home;
-        for (int d = 0; d + 1 < dim; ++d) lo_c[d] = hi_c[d] = home[d] + offset[d];
-        lo_c[dim - 1] = home[dim - 1] - reach;
-        hi_c[dim - 1] = home[dim - 1] + reach;
-        const std::size_t b = std::size_t(
-            std::lower_bound(sorted_.begin(), sorted_.end(), key_of<dim>(lo_c), less_key) - sorted_.begin());
-        const std::size_t e = std::size_t(
-            std::lower_bound(sorted_.begin() + long(b), sorted_.end(), key_of<dim>(hi_c) + 1, less_key) -
-            sorted_.begin());
-        if (e > b) runs.emplace_back(b, e);
-        int d = dim - 2;
-        while (d >= 0 && offset[d] == reach) offset[d--] = -reach;
-        if (d < 0) break;
-        ++offset[d];
-      }
+      // the rows of cells within `reach` of home, in increasing key order, in `keys`
+      auto rows = [&](const std::vector<std::pair<std::uint64_t, int>>& keys) {
+        std::vector<std::pair<std::size_t, std::size_t>> runs;
+        std::array<std::int64_t, dim> offset;
+        offset.fill(-reach);
+        while (true) {
+          std::array<std::int64_t, dim> lo_c = home, hi_c = home;
+          for (int d = 0; d + 1 < dim; ++d)
+            lo_c[d] = hi_c[d] = home[d] + offset[d];
+          lo_c[dim - 1] = home[dim - 1] - reach;
+          hi_c[dim - 1] = home[dim - 1] + reach;
+          const auto b = std::lower_bound(keys.begin(), keys.end(), key_of<dim>(lo_c), less_key);
+          const auto e = std::lower_bound(b, keys.end(), key_of<dim>(hi_c) + 1, less_key);
+          if (e > b)
+            runs.emplace_back(std::size_t(b - keys.begin()), std::size_t(e - keys.begin()));
+          int d = dim - 2;
+          while (d >= 0 && offset[d] == reach)
+            offset[d--] = -reach;
+          if (d < 0) break;
+          ++offset[d];
+        }
+        return runs;
+      };
+      std::vector<std::pair<std::size_t, std::size_t>> runs, query_runs;
+      bool runs_made = false, query_runs_made = false;
       for (std::size_t a = first; a < last; ++a) {
         const std::size_t i = std::size_t(sorted_[a].second);
         const Vec<dim> xi = sorted_x_[a];
         const double ri = sorted_r_[a];
-        std::vector<int>* list = i < n_query ? &lists_[i] : nullptr;
-        if (list) list->clear();
+        if (i >= n_query) {
+          // a point not queried: into the lists of the queried points it reaches and they do not
+          if (!query_runs_made) query_runs = rows(query_sorted_), query_runs_made = true;
+          for (const auto& [b, e] : query_runs)
+            for (std::size_t k = b; k < e; ++k) {
+              const Vec<dim> xij = xi - query_x_[k];
+              const double d2 = xij.squaredNorm();
+              if (!(d2 < ri * ri) || d2 < query_r_[k] * query_r_[k]) continue;
+              const auto j = std::size_t(query_sorted_[k].second);
+              if (G &&
+                  !((G[i] * xij).squaredNorm() < reach2 || (G[j] * xij).squaredNorm() < reach2))
+                continue;
+              mine.emplace_back(int(j), int(i));
+            }
+          continue;
+        }
+        if (!runs_made) runs = rows(sorted_), runs_made = true;
+        auto& list = lists_[i];
+        list.clear();
         for (const auto& [b, e] : runs)
           for (std::size_t k = b; k < e; ++k) {
             const Vec<dim> xij = xi - sorted_x_[k];
@@ -175,7 +209,7 @@ void NeighbourSearch<dim>::search(const std::vector<Vec<dim>>& x, std::size_t n_
             const auto j = std::size_t(sorted_[k].second);
             if (G && !((G[i] * xij).squaredNorm() < reach2 || (G[j] * xij).squaredNorm() < reach2))
               continue;
-            if (list) list->push_back(int(j));
+            list.push_back(int(j));
             if (j < n_query && !(d2 < sorted_r_[k] * sorted_r_[k])) mine.emplace_back(int(j), int(i));
           }
       }

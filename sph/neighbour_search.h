@@ -63,6 +63,10 @@ private:
   std::vector<Vec<dim>> sorted_x_;                     ///< positions in that order
   std::vector<double> sorted_r_;                       ///< radii in that order
   std::vector<std::size_t> cell_begin_;                ///< first entry of each occupied cell
+  /// the queried points alone, in the same order: whom the others (ghosts, interface points) seek
+  std::vector<std::pair<std::uint64_t, int>> query_sorted_;
+  std::vector<Vec<dim>> query_x_;
+  std::vector<double> query_r_;
   std::vector<std::size_t> rank_;                      ///< position of each point in sorted_
   std::vector<std::vector<int>> lists_;
 };
