@@ -221,33 +221,46 @@ void Hybrid<dim>::update_interface(double dt_predict) {
     std::vector<char> near(solid_.n_nodes(), 0);
     for (const int k : near_nodes_)
       near[std::size_t(k)] = 1;
+    std::vector<std::size_t> chosen;
     for (std::size_t c = 0; c < solid_.n_cells(); ++c) {
       if (!solid_.alive(c)) continue;
       bool any = false;
       for (const int k : solid_.cell_nodes(c))
         any = any || near[std::size_t(k)];
-      if (!any) continue;
+      if (any) chosen.push_back(c);
+    }
+    // each element's points in their slots, in parallel: the same points for any number of threads
+    const int per = whole ? 1 : nq;
+    const std::size_t n_points = chosen.size() * std::size_t(per);
+    points.resize(n_points);
+    if (opt_.convert.asph) points.H.resize(n_points);
+    iface_nodes_.resize(n_points);
+    point_jinv_.resize(n_points);
+    point_v_.resize(n_points);
+#pragma omp parallel for schedule(static)
+    for (long e = 0; e < long(chosen.size()); ++e) {
+      const std::size_t c = chosen[std::size_t(e)];
       const auto cells = solid_.sub_cells(c);
       double volume = 0;
       for (const auto& sc : cells)
         volume += sc.volume;
-      for (int q = whole ? nq : 0; q < (whole ? nq + 1 : nq); ++q) {
-        const std::size_t j = points.size();
-        points.resize(j + 1);
-        iface_nodes_.push_back(int(c) * point_stride + q);
+      for (int r = 0; r < per; ++r) {
+        const int q = whole ? nq : r;
+        const std::size_t j = std::size_t(e) * std::size_t(per) + std::size_t(r);
+        iface_nodes_[j] = int(c) * point_stride + q;
         if (whole) {
           points.x[j] = fem::Vec<dim>::Zero();
           for (const int k : solid_.cell_nodes(c))
             points.x[j] += solid_.positions()[std::size_t(k)] / nn;
           points.m[j] = solid_.cell_mass(c);
           points.s[j] = solid_.mean_deviatoric_stress(c);
-          point_jinv_.push_back(jacobian(solid_, c, reference_point<dim>(nq)).inverse());
+          point_jinv_[j] = jacobian(solid_, c, reference_point<dim>(nq)).inverse();
         } else {
           const auto& sc = cells[std::size_t(q)];
           points.x[j] = sc.x;
           points.m[j] = solid_.cell_mass(c) * sc.volume / volume;
           points.s[j] = solid_.qp_history(c, q).s;
-          point_jinv_.push_back(sc.J.inverse());
+          point_jinv_[j] = sc.J.inverse();
         }
         points.v[j] = at_point(j, node_v_);
         points.rho[j] = solid_.density(c);
@@ -256,13 +269,11 @@ void Hybrid<dim>::update_interface(double dt_predict) {
         points.material[j] = solid_.cell_material(c);
         points.origin[j] = int(c);
         points.h[j] = opt_.convert.h_over_dx * std::pow(points.m[j] / points.rho[j], 1.0 / dim);
-        if (opt_.convert.asph) {
-          points.H.resize(j + 1);
+        if (opt_.convert.asph)
           points.H[j] =
               whole ? element_smoothing_tensor(solid_, c, opt_.convert.h_over_dx)
                     : sub_cell_smoothing_tensor<dim>(cells[std::size_t(q)], opt_.convert.h_over_dx);
-        }
-        point_v_.push_back(points.v[j]);
+        point_v_[j] = points.v[j];
       }
     }
   }
@@ -337,13 +348,18 @@ void Hybrid<dim>::apply_reactions() {
   const auto& px = particles_.particles().x;
   for (std::size_t j = 0; j < iface_nodes_.size(); ++j)
     power_[std::size_t(iface_nodes_[j] / point_stride)] += pw[j];
-  for (const auto& pair : particles_.interface_pairs()) {
+  // where each pair's force acts (element, reference point), in parallel; then the sums, in the
+  // pairs' order: the same for any number of threads
+  const auto& pairs = particles_.interface_pairs();
+  std::vector<std::pair<std::size_t, fem::Vec<dim>>> there(pairs.size());
+#pragma omp parallel for schedule(static)
+  for (long p = 0; p < long(pairs.size()); ++p) {
+    const auto& pair = pairs[std::size_t(p)];
     const std::size_t j = pair.point;
-    const std::size_t c = std::size_t(iface_nodes_[j] / point_stride);
     const fem::Vec<dim>& target = px[pair.particle];
     // from the point towards the particle, element by element, to the live mesh's boundary (or
     // the element the particle lies in)
-    std::size_t cell = c;
+    std::size_t cell = std::size_t(iface_nodes_[j] / point_stride);
     fem::Vec<dim> xi = reference_point<dim>(iface_nodes_[j] % point_stride);
     fem::Vec<dim> from = particles_.interface_points().x[j];
     Eigen::Matrix<double, dim, dim> jinv = point_jinv_[j];
@@ -367,6 +383,13 @@ void Hybrid<dim>::apply_reactions() {
       xi = xi.cwiseMax(0.0).cwiseMin(1.0);
       jinv = jacobian(solid_, cell, xi).inverse();
     }
+    there[std::size_t(p)] = {cell, xi};
+  }
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const auto& pair = pairs[p];
+    const std::size_t j = pair.point;
+    const std::size_t c = std::size_t(iface_nodes_[j] / point_stride);
+    const auto& [cell, xi] = there[p];
     const auto& nodes = solid_.cell_nodes(cell);
     fem::Vec<dim> v_there = fem::Vec<dim>::Zero();
     for (int a = 0; a < nn; ++a) {
