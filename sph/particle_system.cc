@@ -325,7 +325,7 @@ void ParticleSystem<dim>::set_interface(const Particles<dim>& points) {
   iface_.n_real = iface_.size();
   const bool own_h = opt_.asph && iface_.H.size() == iface_.size(); // the caller's ellipses
   iface_axes_.resize(iface_.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (own_h)
   for (std::size_t k = 0; k < iface_.size(); ++k) {
     iface_axes_[k] = {iface_.h[k], iface_.h[k]};
     if (!own_h) continue;
