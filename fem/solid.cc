@@ -172,6 +172,7 @@ void Solid<dim>::setup(const std::vector<Part<dim>>& parts) {
   cell_force_.resize(n);
   f_int_.assign(x_.size(), Vec<dim>::Zero());
   alive_.assign(n, 1);
+  update_live();
   node_mass_share_.assign(n, {});
   step_mass_factor_.assign(n, 1.0);
   qp_mass_.assign(n, {});
@@ -242,11 +243,14 @@ void Solid<dim>::initialise() {
 template <int dim>
 void Solid<dim>::compute_forces(double dt) {
   using MatD = Eigen::Matrix<double, dim, dim>;
-  const long n = long(cell_nodes_.size());
+  const long n = long(cell_nodes_.size()), n_live = long(live_.size());
   std::vector<char> bad(std::size_t(n), 0);
+  // The alive elements only, shared out evenly: the removed ones gather at the impact end, and a
+  // loop over all elements left one thread with most of the work. (A removed element's forces
+  // were zeroed when it was removed.)
 #pragma omp parallel for schedule(static)
-  for (long c = 0; c < n; ++c) {
-    if (!alive_[c]) continue; // its forces were zeroed when it was removed
+  for (long i = 0; i < n_live; ++i) {
+    const long c = live_[std::size_t(i)];
     const auto& nodes = cell_nodes_[c];
     std::array<Vec<dim>, nodes_per_cell> X, V;
     for (int a = 0; a < nodes_per_cell; ++a) {
@@ -396,6 +400,13 @@ void Solid<dim>::compute_forces(double dt) {
     f_int_[k] = f;
     update_acceleration(std::size_t(k));
   }
+}
+
+template <int dim>
+void Solid<dim>::update_live() {
+  live_.clear();
+  for (std::size_t c = 0; c < alive_.size(); ++c)
+    if (alive_[c]) live_.push_back(long(c));
 }
 
 template <int dim>
@@ -678,6 +689,7 @@ template <int dim>
 void Solid<dim>::remove_element(std::size_t c) {
   if (!alive_[c]) return;
   alive_[c] = 0;
+  live_.erase(std::lower_bound(live_.begin(), live_.end(), long(c)));
   for (int a = 0; a < nodes_per_cell; ++a) {
     const int k = cell_nodes_[c][a];
     m_[k] -= node_mass_share_[c][a];
@@ -768,6 +780,7 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   dt_cell0_ = s.dt_cell0;
   m_ = s.node_mass;
   alive_ = s.alive;
+  update_live();
   f_ext_ = s.f_ext;
   for (std::size_t k = 0; k < nn; ++k) // until the next update (removals use it)
     f_int_[k] = m_[k] * a_[k] - (f_ext_.empty() ? Vec<dim>::Zero() : f_ext_[k]);
@@ -793,10 +806,12 @@ void Solid<dim>::check_finite() const {
 #pragma omp parallel for schedule(static)
   for (long k = 0; k < n_nodes; ++k)
     node_ok[k] = x_[k].allFinite() && v_[k].allFinite();
+  const long n_live = long(live_.size());
   long first_bad = n_cells;
 #pragma omp parallel for schedule(static) reduction(min : first_bad)
-  for (long c = 0; c < n_cells; ++c) {
-    if (!alive_[c] || c > first_bad) continue;
+  for (long i = 0; i < n_live; ++i) {
+    const long c = live_[std::size_t(i)];
+    if (c > first_bad) continue;
     bool ok = std::isfinite(e_[c]) && std::isfinite(p_[c]) && rho_[c] > 0;
     for (int a = 0; a < nodes_per_cell && ok; ++a)
       ok = node_ok[cell_nodes_[c][a]];

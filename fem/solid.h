@@ -290,6 +290,10 @@ class Solid {
   std::vector<double> step_mass_factor_;
   std::vector<QuadraturePointHistory*> qp_;
   std::vector<int> alive_; ///< 1 while the element counts
+  /// the alive elements in index order: the element loops share these, not all elements, between
+  /// threads (removed elements gather at the impact end, and would leave one thread idle)
+  std::vector<long> live_;
+  void update_live();
   std::vector<std::array<double, nodes_per_cell>>
       node_mass_share_;                                       ///< its lumped mass at each node
   std::vector<std::array<double, qpoints_per_cell>> qp_mass_; ///< rho0 dV0 of each Gauss point

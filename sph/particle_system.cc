@@ -269,36 +269,45 @@ void ParticleSystem<dim>::evaluate_eos() {
 template <int dim>
 bool ParticleSystem<dim>::lists_valid() const {
   if (x_at_build_.size() != p_.n_real || iface_x_at_build_.size() != iface_.size()) return false;
+  const bool ellipses = prune_to_ellipses();
+  if (ellipses && H_at_build_.size() != p_.n_real + iface_.size()) return false;
+  // the particles, then the interface points (at the end of the list radii of the build)
+  const std::size_t n = p_.n_real, first = list_radius_.size() - iface_.size();
+  const long n_all = long(n + iface_.size());
   double d2 = 0;
-  for (std::size_t i = 0; i < p_.n_real; ++i) d2 = std::max(d2, (p_.x[i] - x_at_build_[i]).squaredNorm());
-  for (std::size_t k = 0; k < iface_.size(); ++k)
-    d2 = std::max(d2, (iface_.x[k] - iface_x_at_build_[k]).squaredNorm());
+#pragma omp parallel for schedule(static) reduction(max : d2)
+  for (long k = 0; k < n_all; ++k) {
+    const std::size_t i = std::size_t(k);
+    d2 = std::max(d2, i < n ? (p_.x[i] - x_at_build_[i]).squaredNorm()
+                            : (iface_.x[i - n] - iface_x_at_build_[i - n]).squaredNorm());
+  }
   // A pair left out had r >= max(R_i, R_j) at the build and can have closed by twice the largest
   // displacement since; it still lies outside both supports while 2 h_k + 2 d_max <= R_k for all k.
   // (Measured: bounding the closing by the displacements' spread about their common centre instead
   // builds as often in the Taylor plate and 1 % less often in the penetration (3273 against 3313
   // builds), whose bodies stop or split at once.)
+  //
+  // A pair left out of an ASPH list had |G_k^b x^b| >= S (1 + skin) for both k (b: at the build).
+  // Now |G_k^b x| >= S (1 + skin) - |G_k^b|_2 closing, and |G_k x| >= |G_k^b x| / |G_k^b H_k|_2,
+  // with |B|_2 <= 1 + |B - I|_F; the pair is still outside both supports while that bound is >= S.
+  // (A ghost has its source's bounds: both are mirrored. The interface points' H, set anew each
+  // step, likewise.)
   const double closing = 2.0 * std::sqrt(d2);
   constexpr double S = CubicSpline<dim>::support;
-  for (std::size_t i = 0; i < p_.n_real; ++i)
-    if (S * reach_length(i) + closing > list_radius_[i]) return false;
-  // interface points, at the end of the list radii of the build
-  const std::size_t first = list_radius_.size() - iface_.size();
-  for (std::size_t k = 0; k < iface_.size(); ++k)
-    if (S * iface_axes_[k][1] + closing > list_radius_[first + k]) return false;
-  if (!prune_to_ellipses()) return true;
-  // A pair left out of an ASPH list had |G_k^b x^b| >= S (1 + skin) for both k (b: at the build).
-  // Now |G_k^b x| >= S (1 + skin) - |G_k^b|_2 closing, and |G_k x| >= |G_k^b x| / |G_k^b H_k|_2, with
-  // |B|_2 <= 1 + |B - I|_F; the pair is still outside both supports while that bound is >= S.
-  // (A ghost has its source's bounds: both are mirrored.)
-  // (the interface points' H, set anew each step, likewise)
-  if (H_at_build_.size() != p_.n_real + iface_.size()) return false;
-  for (std::size_t i = 0; i < H_at_build_.size(); ++i) {
-    const MatD<dim> B = G_at_build_[i] * (i < p_.n_real ? p_.H[i] : iface_.H[i - p_.n_real]);
-    const double stretch = 1.0 + (B - MatD<dim>::Identity()).norm();
-    if (S * (1.0 + opt_.neighbour_skin) - g_norm_at_build_[i] * closing < S * stretch) return false;
+  bool inside = true;
+#pragma omp parallel for schedule(static) reduction(&& : inside)
+  for (long k = 0; k < n_all; ++k) {
+    const std::size_t i = std::size_t(k);
+    const double reach = S * (i < n ? reach_length(i) : iface_axes_[i - n][1]);
+    bool ok = !(reach + closing > list_radius_[i < n ? i : first + i - n]);
+    if (ellipses && ok) {
+      const MatD<dim> B = G_at_build_[i] * (i < n ? p_.H[i] : iface_.H[i - n]);
+      const double stretch = 1.0 + (B - MatD<dim>::Identity()).norm();
+      ok = !(S * (1.0 + opt_.neighbour_skin) - g_norm_at_build_[i] * closing < S * stretch);
+    }
+    inside = inside && ok;
   }
-  return true;
+  return inside;
 }
 
 template <int dim>
@@ -353,7 +362,8 @@ void ParticleSystem<dim>::make_ghosts(bool rebuild, double reach) {
       }
   }
   p_.resize(p_.n_real + ghost_source_.size());
-  for (std::size_t k = 0; k < ghost_source_.size(); ++k) {
+  for (long kk = 0; kk < long(ghost_source_.size()); ++kk) {
+    const std::size_t k = std::size_t(kk);
     const auto [i, w] = ghost_source_[k];
     const auto& wall = walls_[w];
     // reflection across the wall plane: x' = x - 2 ((x - x0).n) n, v' = P v, s' = P s P
@@ -373,7 +383,8 @@ void ParticleSystem<dim>::make_ghosts(bool rebuild, double reach) {
   // the interface points stand behind the ghosts
   const std::size_t first = p_.size();
   p_.resize(first + iface_.size());
-  for (std::size_t k = 0; k < iface_.size(); ++k) p_.assign(first + k, iface_, k);
+  for (long k = 0; k < long(iface_.size()); ++k)
+    p_.assign(first + std::size_t(k), iface_, std::size_t(k));
 }
 
 template <int dim>
@@ -464,7 +475,8 @@ void ParticleSystem<dim>::compute_rates() {
   // ghosts: their stress factors from their (mirrored) state
   sig_.resize(n_all);
   vol_.resize(n_all);
-  for (std::size_t i = p_.n_real; i < n_all; ++i) {
+  for (long k = long(p_.n_real); k < long(n_all); ++k) {
+    const std::size_t i = std::size_t(k);
     sig_[i] = stress_over_rho2<dim>(p_.p[i], p_.s[i], p_.rho[i]);
     vol_[i] = p_.m[i] / p_.rho[i];
   }
@@ -499,9 +511,14 @@ void ParticleSystem<dim>::interface_reactions() {
   iface_power_.assign(k_n, 0.0);
   iface_pairs_.clear();
   if (k_n == 0) return;
-  // serial, in list order: the same sums for any number of threads
+  // each entry's force and power in parallel, then the sums serially, in list order: the same
+  // for any number of threads
   const bool art = opt_.artificial_stress > 0;
-  for (const auto& [i, e] : iface_entries_) {
+  const long n_e = long(iface_entries_.size());
+  iface_terms_.resize(iface_entries_.size());
+#pragma omp parallel for schedule(static)
+  for (long k = 0; k < n_e; ++k) {
+    const auto [i, e] = iface_entries_[std::size_t(k)];
     const PairTerms& t = pair_[e];
     if (t.grad.isZero(0.0)) continue; // outside both supports (or at the same point): no force
     const std::size_t j = std::size_t(search_.neighbours(i)[e - list_offset_[i]]);
@@ -516,6 +533,13 @@ void ParticleSystem<dim>::interface_reactions() {
       f += mm * a_grad;
       power -= 0.5 * mm * vij.dot(a_grad);
     }
+    iface_terms_[std::size_t(k)] = {f, power};
+  }
+  for (std::size_t k = 0; k < iface_entries_.size(); ++k) {
+    const auto [i, e] = iface_entries_[k];
+    if (pair_[e].grad.isZero(0.0)) continue;
+    const std::size_t j = std::size_t(search_.neighbours(i)[e - list_offset_[i]]);
+    const auto& [f, power] = iface_terms_[k];
     iface_force_[j - first] -= f;
     iface_power_[j - first] += power;
     iface_pairs_.push_back({j - first, i, -f});
