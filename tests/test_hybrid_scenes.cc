@@ -99,6 +99,39 @@ TEST(HybridScenes, ConversionKeepsAUniformStress) {
   }
 }
 
+TEST(HybridScenes, RunIsBitwiseIdenticalForOneAndTwoThreads) {
+  // 800 steps of the hybrid Taylor plate, past its first conversions (the element loops run over
+  // the alive elements; the interface reactions are computed in parallel and summed in list order)
+  for (const std::string mode : {"nodes", "sub-cells"}) {
+    auto go = [&](int threads) {
+      auto scene =
+          io::read_scene(std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_plate/hybrid.prm",
+                         {"Time/Maximum steps=800", "Output/Write frames=false",
+                          "Coupling/Interface points=" + mode});
+      scene.output_dir = (dir / ("threads_" + std::to_string(threads) + "_" + mode)).string();
+      scene.quiet = true;
+      scene.threads = threads;
+      app::run_scene(scene);
+      return io::read_hybrid_checkpoint<2>(scene.output_dir + "/checkpoint.h5");
+    };
+    const auto one = go(1), two = go(2);
+    ASSERT_GT(one.coupling.log.size(), 0u) << mode; // elements did convert
+    auto same = [](const auto& u, const auto& v) {
+      return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
+    };
+    EXPECT_TRUE(same(one.particles.particles.x, two.particles.particles.x)) << mode;
+    EXPECT_TRUE(same(one.particles.particles.v, two.particles.particles.v)) << mode;
+    EXPECT_TRUE(same(one.particles.particles.e, two.particles.particles.e)) << mode;
+    EXPECT_TRUE(same(one.particles.particles.H, two.particles.particles.H)) << mode;
+    EXPECT_TRUE(same(one.mesh.x, two.mesh.x)) << mode;
+    EXPECT_TRUE(same(one.mesh.v, two.mesh.v)) << mode;
+    EXPECT_TRUE(same(one.mesh.e, two.mesh.e)) << mode;
+    EXPECT_TRUE(same(one.mesh.alive, two.mesh.alive)) << mode;
+    EXPECT_EQ(one.coupling.log.size(), two.coupling.log.size()) << mode;
+    EXPECT_EQ(one.coupling.work, two.coupling.work) << mode;
+  }
+}
+
 TEST(HybridScenes, RestartContinuesBitwise) {
   // 800 steps of the hybrid Taylor plate (elements convert from step ~357 on) in one run equal
   // 400 steps, a checkpoint, and 400 more from it; with either kind of interface point
