@@ -362,8 +362,7 @@ void ParticleSystem<dim>::make_ghosts(bool rebuild, double reach) {
       }
   }
   p_.resize(p_.n_real + ghost_source_.size());
-  for (long kk = 0; kk < long(ghost_source_.size()); ++kk) {
-    const std::size_t k = std::size_t(kk);
+  for (std::size_t k = 0; k < ghost_source_.size(); ++k) {
     const auto [i, w] = ghost_source_[k];
     const auto& wall = walls_[w];
     // reflection across the wall plane: x' = x - 2 ((x - x0).n) n, v' = P v, s' = P s P
@@ -383,8 +382,7 @@ void ParticleSystem<dim>::make_ghosts(bool rebuild, double reach) {
   // the interface points stand behind the ghosts
   const std::size_t first = p_.size();
   p_.resize(first + iface_.size());
-  for (long k = 0; k < long(iface_.size()); ++k)
-    p_.assign(first + std::size_t(k), iface_, std::size_t(k));
+  for (std::size_t k = 0; k < iface_.size(); ++k) p_.assign(first + k, iface_, k);
 }
 
 template <int dim>
@@ -475,8 +473,7 @@ void ParticleSystem<dim>::compute_rates() {
   // ghosts: their stress factors from their (mirrored) state
   sig_.resize(n_all);
   vol_.resize(n_all);
-  for (long k = long(p_.n_real); k < long(n_all); ++k) {
-    const std::size_t i = std::size_t(k);
+  for (std::size_t i = p_.n_real; i < n_all; ++i) {
     sig_[i] = stress_over_rho2<dim>(p_.p[i], p_.s[i], p_.rho[i]);
     vol_[i] = p_.m[i] / p_.rho[i];
   }
