@@ -517,29 +517,29 @@ void ParticleSystem<dim>::interface_reactions() {
   for (long k = 0; k < n_e; ++k) {
     const auto [i, e] = iface_entries_[std::size_t(k)];
     const PairTerms& t = pair_[e];
+    auto& out = iface_terms_[std::size_t(k)];
+    out.point = -1;
     if (t.grad.isZero(0.0)) continue; // outside both supports (or at the same point): no force
     const std::size_t j = std::size_t(search_.neighbours(i)[e - list_offset_[i]]);
     const double mm = p_.m[i] * p_.m[j];
     const Vec<dim> sig_j_grad = sig_[j] * t.grad;
     // the force on i from j, as in pair_loop, and its reaction on j
-    Vec<dim> f = mm * (sig_[i] * t.grad + sig_j_grad - t.pi * t.grad);
+    out.force = mm * (sig_[i] * t.grad + sig_j_grad - t.pi * t.grad);
     const Vec<dim> vij = p_.v[i] - p_.v[j];
-    double power = mm * (-vij.dot(sig_j_grad) + 0.5 * t.pi * vij.dot(t.grad));
+    out.power = mm * (-vij.dot(sig_j_grad) + 0.5 * t.pi * vij.dot(t.grad));
     if (art) {
       const Vec<dim> a_grad = pair_fn_[e] * ((art_[i] + art_[j]) * t.grad);
-      f += mm * a_grad;
-      power -= 0.5 * mm * vij.dot(a_grad);
+      out.force += mm * a_grad;
+      out.power -= 0.5 * mm * vij.dot(a_grad);
     }
-    iface_terms_[std::size_t(k)] = {f, power};
+    out.point = long(j - first);
   }
   for (std::size_t k = 0; k < iface_entries_.size(); ++k) {
-    const auto [i, e] = iface_entries_[k];
-    if (pair_[e].grad.isZero(0.0)) continue;
-    const std::size_t j = std::size_t(search_.neighbours(i)[e - list_offset_[i]]);
-    const auto& [f, power] = iface_terms_[k];
-    iface_force_[j - first] -= f;
-    iface_power_[j - first] += power;
-    iface_pairs_.push_back({j - first, i, -f});
+    const auto& [force, power, point] = iface_terms_[k];
+    if (point < 0) continue;
+    iface_force_[std::size_t(point)] -= force;
+    iface_power_[std::size_t(point)] += power;
+    iface_pairs_.push_back({std::size_t(point), iface_entries_[k].first, -force});
   }
 }
 

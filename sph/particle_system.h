@@ -266,7 +266,13 @@ private:
   std::vector<InterfacePair> iface_pairs_;
   /// The list entries whose neighbour is an interface point, in list order: (particle, entry).
   std::vector<std::pair<std::size_t, std::size_t>> iface_entries_;
-  std::vector<std::pair<Vec<dim>, double>> iface_terms_; ///< each entry's force on i and power
+  /// Each such entry's force on its particle, power, and interface point (-1: no force).
+  struct InterfaceTerm {
+    Vec<dim> force;
+    double power;
+    long point;
+  };
+  std::vector<InterfaceTerm> iface_terms_;
   /// First interface point in p_ (after the real particles and the wall ghosts).
   std::size_t interface_begin() const { return p_.n_real + ghost_source_.size(); }
   /// The reactions on the interface points from this evaluation's pair terms.
