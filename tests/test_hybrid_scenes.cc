@@ -99,36 +99,51 @@ TEST(HybridScenes, ConversionKeepsAUniformStress) {
   }
 }
 
+namespace {
+
+/// The checkpoint after `steps` steps of the hybrid Taylor plate with this kind of interface point
+/// (written to dir/name_mode), optionally from a restart.
+io::HybridCheckpoint<2> hybrid_plate(long steps, const std::string& mode, const std::string& name,
+                                     int threads, const std::string& restart = "") {
+  auto scene = io::read_scene(std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_plate/hybrid.prm",
+                              {"Time/Maximum steps=" + std::to_string(steps),
+                               "Output/Write frames=false", "Coupling/Interface points=" + mode});
+  scene.output_dir = (dir / (name + "_" + mode)).string();
+  scene.quiet = true;
+  scene.threads = threads;
+  scene.restart_file = restart;
+  app::run_scene(scene);
+  return io::read_hybrid_checkpoint<2>(scene.output_dir + "/checkpoint.h5");
+}
+
+/// Particles, mesh, conversions and interface work equal to the bit.
+void expect_same_state(const io::HybridCheckpoint<2>& a, const io::HybridCheckpoint<2>& b,
+                       const std::string& mode) {
+  auto same = [](const auto& u, const auto& v) {
+    return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
+  };
+  EXPECT_TRUE(same(a.particles.particles.x, b.particles.particles.x)) << mode;
+  EXPECT_TRUE(same(a.particles.particles.v, b.particles.particles.v)) << mode;
+  EXPECT_TRUE(same(a.particles.particles.e, b.particles.particles.e)) << mode;
+  EXPECT_TRUE(same(a.particles.particles.H, b.particles.particles.H)) << mode;
+  EXPECT_TRUE(same(a.mesh.x, b.mesh.x)) << mode;
+  EXPECT_TRUE(same(a.mesh.v, b.mesh.v)) << mode;
+  EXPECT_TRUE(same(a.mesh.e, b.mesh.e)) << mode;
+  EXPECT_TRUE(same(a.mesh.alive, b.mesh.alive)) << mode;
+  EXPECT_EQ(a.coupling.log.size(), b.coupling.log.size()) << mode;
+  EXPECT_EQ(a.coupling.work, b.coupling.work) << mode;
+}
+
+} // namespace
+
 TEST(HybridScenes, RunIsBitwiseIdenticalForOneAndTwoThreads) {
   // 800 steps of the hybrid Taylor plate, past its first conversions (the element loops run over
   // the alive elements; the interface reactions are computed in parallel and summed in list order)
   for (const std::string mode : {"nodes", "sub-cells"}) {
-    auto go = [&](int threads) {
-      auto scene =
-          io::read_scene(std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_plate/hybrid.prm",
-                         {"Time/Maximum steps=800", "Output/Write frames=false",
-                          "Coupling/Interface points=" + mode});
-      scene.output_dir = (dir / ("threads_" + std::to_string(threads) + "_" + mode)).string();
-      scene.quiet = true;
-      scene.threads = threads;
-      app::run_scene(scene);
-      return io::read_hybrid_checkpoint<2>(scene.output_dir + "/checkpoint.h5");
-    };
-    const auto one = go(1), two = go(2);
+    const auto one = hybrid_plate(800, mode, "threads_1", 1),
+               two = hybrid_plate(800, mode, "threads_2", 2);
     ASSERT_GT(one.coupling.log.size(), 0u) << mode; // elements did convert
-    auto same = [](const auto& u, const auto& v) {
-      return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
-    };
-    EXPECT_TRUE(same(one.particles.particles.x, two.particles.particles.x)) << mode;
-    EXPECT_TRUE(same(one.particles.particles.v, two.particles.particles.v)) << mode;
-    EXPECT_TRUE(same(one.particles.particles.e, two.particles.particles.e)) << mode;
-    EXPECT_TRUE(same(one.particles.particles.H, two.particles.particles.H)) << mode;
-    EXPECT_TRUE(same(one.mesh.x, two.mesh.x)) << mode;
-    EXPECT_TRUE(same(one.mesh.v, two.mesh.v)) << mode;
-    EXPECT_TRUE(same(one.mesh.e, two.mesh.e)) << mode;
-    EXPECT_TRUE(same(one.mesh.alive, two.mesh.alive)) << mode;
-    EXPECT_EQ(one.coupling.log.size(), two.coupling.log.size()) << mode;
-    EXPECT_EQ(one.coupling.work, two.coupling.work) << mode;
+    expect_same_state(one, two, mode);
   }
 }
 
@@ -136,20 +151,10 @@ TEST(HybridScenes, RestartContinuesBitwise) {
   // 800 steps of the hybrid Taylor plate (elements convert from step ~357 on) in one run equal
   // 400 steps, a checkpoint, and 400 more from it; with either kind of interface point
   for (const std::string mode : {"nodes", "sub-cells"}) {
-    auto go = [&](long steps, const std::string& name, const std::string& restart) {
-      auto scene = io::read_scene(
-          std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_plate/hybrid.prm",
-          {"Time/Maximum steps=" + std::to_string(steps), "Output/Write frames=false",
-           "Coupling/Interface points=" + mode});
-      scene.output_dir = (dir / (name + "_" + mode)).string();
-      scene.quiet = true;
-      scene.restart_file = restart;
-      app::run_scene(scene);
-      return io::read_hybrid_checkpoint<2>(scene.output_dir + "/checkpoint.h5");
-    };
-    const auto whole = go(800, "whole", "");
-    const auto first = go(400, "first", "");
-    const auto resumed = go(800, "resumed", (dir / ("first_" + mode) / "checkpoint.h5").string());
+    const auto whole = hybrid_plate(800, mode, "whole", 0);
+    const auto first = hybrid_plate(400, mode, "first", 0);
+    const auto resumed =
+        hybrid_plate(800, mode, "resumed", 0, (dir / ("first_" + mode) / "checkpoint.h5").string());
     ASSERT_GT(first.coupling.log.size(), 0u);             // the checkpoint has particles
     ASSERT_GT(whole.coupling.log.size(), first.coupling.log.size()); // and more converted after
     EXPECT_EQ(whole.step, 800);
@@ -157,19 +162,7 @@ TEST(HybridScenes, RestartContinuesBitwise) {
     // it did start at 400
     EXPECT_TRUE(fs::exists(dir / ("resumed_" + mode) / "history_restart_400.csv"));
     EXPECT_EQ(whole.time, resumed.time);
-    auto same = [](const auto& u, const auto& v) {
-      return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
-    };
-    EXPECT_TRUE(same(whole.particles.particles.x, resumed.particles.particles.x)) << mode;
-    EXPECT_TRUE(same(whole.particles.particles.v, resumed.particles.particles.v)) << mode;
-    EXPECT_TRUE(same(whole.particles.particles.e, resumed.particles.particles.e)) << mode;
-    EXPECT_TRUE(same(whole.particles.particles.H, resumed.particles.particles.H)) << mode;
-    EXPECT_TRUE(same(whole.mesh.x, resumed.mesh.x)) << mode;
-    EXPECT_TRUE(same(whole.mesh.v, resumed.mesh.v)) << mode;
-    EXPECT_TRUE(same(whole.mesh.e, resumed.mesh.e)) << mode;
-    EXPECT_TRUE(same(whole.mesh.alive, resumed.mesh.alive)) << mode;
-    EXPECT_EQ(whole.coupling.log.size(), resumed.coupling.log.size());
-    EXPECT_EQ(whole.coupling.work, resumed.coupling.work) << mode;
+    expect_same_state(whole, resumed, mode);
   }
   // a hybrid checkpoint is neither a particle nor an FE one
   const std::string path = (dir / "whole_nodes" / "checkpoint.h5").string();
