@@ -340,7 +340,10 @@ void HybridSimulation<dim>::run() {
     }
     void checkpoint() const { write(state()); }
     void hold() { held = state(); }
-    std::size_t count() const { return sim.particles_->n_real() + sim.solid_->n_alive(); }
+    std::string alive() const {
+      return "particles " + std::to_string(sim.particles_->n_real()) + ", elements " +
+             std::to_string(sim.solid_->n_alive());
+    }
     void summary(const std::string& why) {
       sim.fill_summary(step, t, wall(), pairs, element_updates);
       sim.summary_.status = "error: " + why;

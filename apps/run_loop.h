@@ -106,8 +106,8 @@ struct StepLimit {
  *   void check();                            throws sph::StateError / fem::ElementError (bad state)
  *   void frame(); void checkpoint();         at their intervals (the model knows t and step)
  *   void hold();                             keep (in memory) a checkpoint of the present state
- *   std::size_t count();                     particles or elements, for the progress line
- *   void stopped(const std::string& why);    the error path: a last frame of the bad state, the
+ *   std::string alive();                     "particles N", "elements N", ..., for the progress
+ * line void stopped(const std::string& why);    the error path: a last frame of the bad state, the
  *                                            held checkpoint written, the summary
  *   void output_failed(const std::string& why);  a file could not be written: the present state's
  *                                            checkpoint and the summary, each if it can be
@@ -187,7 +187,7 @@ StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, lon
       if (scene.frame_interval > 0 && step % scene.frame_interval == 0) model.frame();
       if (scene.checkpoint_interval > 0 && step % scene.checkpoint_interval == 0)
         model.checkpoint();
-      progress.update(step, t, dt, where(limit), model.count());
+      progress.update(step, t, dt, where(limit), model.alive());
     }
     model.frame(); // the end state's (or the interrupted run's) frame and checkpoint
     model.checkpoint();
@@ -209,7 +209,7 @@ StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, lon
     model.stopped(msg.str());
     throw RunError(msg.str());
   }
-  progress.update(step, t, limit.dt, where(limit), model.count(), true);
+  progress.update(step, t, limit.dt, where(limit), model.alive(), true);
   progress.finish();
   return limit;
 }

@@ -142,7 +142,7 @@ void Simulation<dim>::run() {
       pairs += double(sim.system_->pair_interactions());
     }
     void check() const { sim.system_->check_finite(); }
-    std::size_t count() const { return sim.system_->n_real(); }
+    std::string alive() const { return "particles " + std::to_string(sim.system_->n_real()); }
   } loop{{frame, checkpoint, [&] { held = state(); },
           [&] { io::write_checkpoint<dim>(checkpoint_path, held); },
           [&](const std::string& why) {

@@ -29,15 +29,15 @@ std::string format_duration(double s) {
 }
 
 void Progress::update(long step, double t, double dt, const std::string& reason,
-                      std::size_t particles, bool force) {
+                      const std::string& alive, bool force) {
   if (quiet_) return;
   const auto now = std::chrono::steady_clock::now();
   if (!force && now - last_ < std::chrono::milliseconds(250)) return;
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double eta = t > 0 ? elapsed * (end_time_ - t) / t : 0.0;
-  std::fprintf(stderr, "\rstep %8ld  t %.4e s  dt %.3e s (%s)  particles %zu  ETA %s   ", step, t,
-               dt, reason.c_str(), particles, format_duration(eta > 0 ? eta : 0.0).c_str());
+  std::fprintf(stderr, "\rstep %8ld  t %.4e s  dt %.3e s (%s)  %s  ETA %s   ", step, t, dt,
+               reason.c_str(), alive.c_str(), format_duration(eta > 0 ? eta : 0.0).c_str());
   std::fflush(stderr);
   printed_ = true;
 }

@@ -1,6 +1,6 @@
 /**
  * @file io/progress.h
- * @brief The progress line on stderr: step, t, dt and what limits it, particles, ETA.
+ * @brief The progress line on stderr: step, t, dt and what limits it, what is alive, ETA.
  */
 #pragma once
 
@@ -15,7 +15,9 @@ std::string format_duration(double seconds);
 class Progress {
 public:
   Progress(bool quiet, double end_time);
-  void update(long step, double t, double dt, const std::string& reason, std::size_t particles,
+  /// `alive`: what the model holds now, as it says it ("particles 1340", "elements 1340",
+  /// "particles 1232, elements 1032")
+  void update(long step, double t, double dt, const std::string& reason, const std::string& alive,
               bool force = false);
   void finish();
 
