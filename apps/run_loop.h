@@ -106,8 +106,8 @@ struct StepLimit {
  *   void check();                            throws sph::StateError / fem::ElementError (bad state)
  *   void frame(); void checkpoint();         at their intervals (the model knows t and step)
  *   void hold();                             keep (in memory) a checkpoint of the present state
- *   std::string alive();                     "particles N", "elements N", ..., for the progress
- * line void stopped(const std::string& why);    the error path: a last frame of the bad state, the
+ *   std::string alive();                     for the progress line: "particles N", "elements N"
+ *   void stopped(const std::string& why);    the error path: a last frame of the bad state, the
  *                                            held checkpoint written, the summary
  *   void output_failed(const std::string& why);  a file could not be written: the present state's
  *                                            checkpoint and the summary, each if it can be

@@ -220,6 +220,14 @@ cp "$scene" "$work/scenes/good.prm"
 sed 's/set CFL = .*/set CFL = 9/' "$scene" > "$work/scenes/bad.prm"
 check list_broken_scene 2 "1 of 2 scene files do not read" "$impact" list "$work/scenes"
 expect_out list_names_the_broken_file "bad.prm *error: .*CFL" "$work/list_broken_scene.out"
+# the progress line names what it counts: particles, elements, or both in a hybrid run
+check progress_particles 0 "  particles 1340  ETA" "$impact" run "$scene" -o "$work/progress_sph" \
+  --set "Time/End time=1e-7" --set "Output/Write frames=false"
+check progress_elements 0 "  elements 1340  ETA" "$impact" run "$src/problems/taylor_plate/fem.prm" \
+  -o "$work/progress_fem" --set "Time/End time=1e-7" --set "Output/Write frames=false"
+check progress_hybrid 0 "  particles 0, elements 1340  ETA" "$impact" run \
+  "$src/problems/taylor_plate/hybrid.prm" -o "$work/progress_hybrid" --set "Time/End time=1e-7" \
+  --set "Output/Write frames=false"
 # `impact check`: sets the scene up and reports it, writes nothing
 check check_hybrid 0 "" "$impact" check "$src/problems/taylor_plate/hybrid.prm" \
   --set "Output/Directory=$work/check_out"
