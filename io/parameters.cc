@@ -428,10 +428,13 @@ public:
       m.eos = std::make_shared<materials::StiffenedGas>(ph_.get_double("gamma"),
                                                         ph_.get_double("p_inf"), m.density);
       ph_.leave_subsection();
-    } else {
+    } else if (eos == "linear") {
       ph_.enter_subsection("Linear");
       m.eos = std::make_shared<materials::LinearEos>(m.density, ph_.get_double("c0"));
       ph_.leave_subsection();
+    } else { // a name in eos_names with no builder here: the code's fault, not the scene's
+      throw std::logic_error(sec + "/Equation of state = " + eos +
+                             " has no builder in io/parameters.cc");
     }
     const std::string strength = ph_.get("Strength");
     const double g = ph_.get_double("Shear modulus");
@@ -443,7 +446,7 @@ public:
     } else if (strength == "elastic_perfectly_plastic") {
       m.strength =
           std::make_shared<materials::ElasticPerfectlyPlastic>(g, ph_.get_double("Yield stress"));
-    } else {
+    } else if (strength == "johnson_cook") {
       ph_.enter_subsection("Johnson-Cook");
       materials::JohnsonCook::Parameters jc{g,
                                             ph_.get_double("A"),
@@ -459,6 +462,9 @@ public:
         throw ParameterError(file_ + ": " + sec +
                              "/Johnson-Cook/Melting temperature must exceed Reference temperature");
       m.strength = std::make_shared<materials::JohnsonCook>(jc);
+    } else { // a name in strength_names with no builder here
+      throw std::logic_error(sec + "/Strength = " + strength +
+                             " has no builder in io/parameters.cc");
     }
     m.specific_heat = ph_.get_double("Specific heat");
     m.taylor_quinney = ph_.get_double("Taylor-Quinney coefficient");
@@ -474,10 +480,17 @@ public:
     const std::string sec = "Body " + std::to_string(k);
     ph_.enter_subsection(sec);
     const std::string shape = ph_.get("Shape");
-    b.shape = shape == "block"        ? problems::BodySpec::Shape::block
-              : shape == "disc_rings" ? problems::BodySpec::Shape::disc_rings
-              : shape == "cylinder"   ? problems::BodySpec::Shape::cylinder
-                                      : problems::BodySpec::Shape::mesh_file;
+    if (shape == "block")
+      b.shape = problems::BodySpec::Shape::block;
+    else if (shape == "disc_rings")
+      b.shape = problems::BodySpec::Shape::disc_rings;
+    else if (shape == "cylinder")
+      b.shape = problems::BodySpec::Shape::cylinder;
+    else if (shape == "mesh_file")
+      b.shape = problems::BodySpec::Shape::mesh_file;
+    else // a name in declare_body's selection with no BodySpec::Shape here
+      throw std::logic_error(sec + "/Shape = " + shape +
+                             " has no BodySpec::Shape in io/parameters.cc");
     const std::string disc = ph_.get("Discretisation");
     const bool mesh_method = method_ == problems::Method::fem || method_ == problems::Method::hybrid;
     b.meshed = disc == "auto" ? mesh_method : disc == "mesh";
