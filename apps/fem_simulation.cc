@@ -277,7 +277,7 @@ void FemSimulation<dim>::run() {
     }
     void advance(double dt, double, long) { sim.solid_->advance(dt); }
     void check() const { sim.solid_->check_finite(); }
-    std::string alive() const { return "elements " + std::to_string(sim.solid_->n_cells()); }
+    std::string alive() const { return "elements " + std::to_string(sim.solid_->n_alive()); }
   } loop{{frame, checkpoint, [&] { held = state(); },
           [&] { io::write_fem_checkpoint<dim>(checkpoint_path, held); },
           [&](const std::string& why) {

@@ -187,7 +187,7 @@ StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, lon
       if (scene.frame_interval > 0 && step % scene.frame_interval == 0) model.frame();
       if (scene.checkpoint_interval > 0 && step % scene.checkpoint_interval == 0)
         model.checkpoint();
-      progress.update(step, t, dt, where(limit), model.alive());
+      if (progress.due()) progress.update(step, t, dt, where(limit), model.alive());
     }
     model.frame(); // the end state's (or the interrupted run's) frame and checkpoint
     model.checkpoint();

@@ -30,9 +30,8 @@ std::string format_duration(double s) {
 
 void Progress::update(long step, double t, double dt, const std::string& reason,
                       const std::string& alive, bool force) {
-  if (quiet_) return;
+  if (quiet_ || !(force || due())) return;
   const auto now = std::chrono::steady_clock::now();
-  if (!force && now - last_ < std::chrono::milliseconds(250)) return;
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double eta = t > 0 ? elapsed * (end_time_ - t) / t : 0.0;
@@ -40,6 +39,10 @@ void Progress::update(long step, double t, double dt, const std::string& reason,
                reason.c_str(), alive.c_str(), format_duration(eta > 0 ? eta : 0.0).c_str());
   std::fflush(stderr);
   printed_ = true;
+}
+
+bool Progress::due() const {
+  return !quiet_ && std::chrono::steady_clock::now() - last_ >= std::chrono::milliseconds(250);
 }
 
 void Progress::finish() {

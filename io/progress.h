@@ -19,6 +19,8 @@ public:
   /// "particles 1232, elements 1032")
   void update(long step, double t, double dt, const std::string& reason, const std::string& alive,
               bool force = false);
+  /// Whether update() would redraw now: the caller need not build the line's strings otherwise
+  bool due() const;
   void finish();
 
 private:
