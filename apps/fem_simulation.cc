@@ -39,7 +39,8 @@ namespace {
 template <int dim>
 void make_mesh(const problems::BodySpec& b, dealii::Triangulation<dim>& tria) {
   using problems::BodySpec;
-  if (b.shape == BodySpec::Shape::block) {
+  switch (b.shape) { // no default: a new shape left out is a compiler warning (-Wswitch)
+  case BodySpec::Shape::block: {
     dealii::Point<dim> lo, hi;
     std::vector<unsigned> n(dim);
     for (int d = 0; d < dim; ++d) {
@@ -49,7 +50,9 @@ void make_mesh(const problems::BodySpec& b, dealii::Triangulation<dim>& tria) {
     }
     dealii::GridGenerator::subdivided_hyper_rectangle(tria, n, lo, hi);
     tria.refine_global(unsigned(b.refinements));
-  } else if (b.shape == BodySpec::Shape::cylinder) {
+    break;
+  }
+  case BodySpec::Shape::cylinder:
     if constexpr (dim == 3) {
       // deal.II's cylinder lies along x: refine on its manifold, then turn it onto y
       dealii::GridGenerator::subdivided_cylinder(tria, unsigned(b.elements[0]), b.radius,
@@ -60,8 +63,11 @@ void make_mesh(const problems::BodySpec& b, dealii::Triangulation<dim>& tria) {
       dealii::GridTools::rotate(dealii::Tensor<1, 3>({0.0, 0.0, 1.0}), 0.5 * M_PI, tria);
       dealii::GridTools::shift(
           dealii::Tensor<1, 3>({b.centre[0], b.centre[1] + 0.5 * b.length, b.centre[2]}), tria);
+    } else {
+      throw std::invalid_argument("cylinder bodies are 3D only");
     }
-  } else if (b.shape == BodySpec::Shape::mesh_file) {
+    break;
+  case BodySpec::Shape::mesh_file: {
     dealii::GridIn<dim> in;
     in.attach_triangulation(tria);
     std::ifstream file(b.mesh_file);
@@ -78,7 +84,9 @@ void make_mesh(const problems::BodySpec& b, dealii::Triangulation<dim>& tria) {
                                   " only (the mesh has triangles, tetrahedra, prisms or pyramids)");
     dealii::GridTools::scale(b.mesh_scale, tria);
     tria.refine_global(unsigned(b.refinements));
-  } else {
+    break;
+  }
+  case BodySpec::Shape::disc_rings:
     throw std::invalid_argument(
         "an FE body must be a block, a cylinder or a mesh file, not disc_rings");
   }

@@ -461,6 +461,13 @@ public:
       if (!(jc.T_melt > jc.T_ref))
         throw ParameterError(file_ + ": " + sec +
                              "/Johnson-Cook/Melting temperature must exceed Reference temperature");
+      // (1 - T*^m) with m = 0 is 0 at every temperature, T* = 0 too (0^0 = 1): no strength at all
+      if (!(jc.m > 0))
+        throw ParameterError(
+            file_ + ": " + sec +
+            "/Johnson-Cook/m must be positive: with m = 0 the thermal factor "
+            "1 - T*^m is 0 at every temperature (for no thermal softening, keep m "
+            "and set Specific heat = 0, so that T stays at the Initial temperature)");
       m.strength = std::make_shared<materials::JohnsonCook>(jc);
     } else { // a name in strength_names with no builder here
       throw std::logic_error(sec + "/Strength = " + strength +
@@ -517,7 +524,10 @@ public:
       b.centre = get_doubles(ph_, "Centre");
       require_length(sec, "Centre", b.centre.size(), dim);
     }
-    if (b.shape == problems::BodySpec::Shape::block) {
+    // a switch with no default: a new BodySpec::Shape left out here is a compiler warning
+    // (-Wswitch)
+    switch (b.shape) {
+    case problems::BodySpec::Shape::block: {
       b.lower_corner = get_doubles(ph_, "Lower corner");
       b.size = get_doubles(ph_, "Size");
       // a meshed block is divided by its Elements (its spacing is theirs); Particles is for lattices
@@ -527,7 +537,9 @@ public:
       require_length(sec, b.meshed ? "Elements" : "Particles", b.counts.size(), dim);
       for (double s : b.size)
         if (!(s > 0)) throw ParameterError(file_ + ": " + sec + "/Size must be positive");
-    } else if (b.shape == problems::BodySpec::Shape::mesh_file) {
+      break;
+    }
+    case problems::BodySpec::Shape::mesh_file: {
       if (!b.meshed)
         throw ParameterError(file_ + ": " + sec + "/Shape = mesh_file needs a meshed body (Method = fem or hybrid)");
       std::filesystem::path mesh = ph_.get("Mesh file");
@@ -537,7 +549,9 @@ public:
         throw ParameterError(file_ + ": " + sec + "/Mesh file: no such file " + mesh.string());
       b.mesh_file = mesh.string();
       b.mesh_scale = ph_.get_double("Mesh scale");
-    } else if (b.shape == problems::BodySpec::Shape::cylinder) {
+      break;
+    }
+    case problems::BodySpec::Shape::cylinder:
       if (dim != 3)
         throw ParameterError(file_ + ": " + sec + "/Shape = cylinder needs Dimension = 3");
       b.centre = get_doubles(ph_, "Centre");
@@ -557,7 +571,8 @@ public:
                                "/Spacing of a cylinder of particles must be positive, "
                                "at most its Radius and its Length");
       }
-    } else {
+      break;
+    case problems::BodySpec::Shape::disc_rings:
       if (dim != 2) throw ParameterError(file_ + ": " + sec + "/Shape = disc_rings needs Dimension = 2");
       b.centre = get_doubles(ph_, "Centre");
       require_length(sec, "Centre", b.centre.size(), dim);
@@ -566,6 +581,7 @@ public:
       if (!(b.radius > 0) || !(b.spacing > 0) || b.spacing > b.radius)
         throw ParameterError(file_ + ": " + sec +
                              "/Radius and Spacing must be positive, with Spacing <= Radius");
+      break;
     }
     ph_.leave_subsection();
     return b;
@@ -664,10 +680,16 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   sc.variant = ph.get("Variant");
   sc.dim = int(ph.get_integer("Dimension"));
   const std::string method = ph.get("Method");
-  sc.method = method == "asph" ? problems::Method::asph
-              : method == "fem" ? problems::Method::fem
-              : method == "hybrid" ? problems::Method::hybrid
-                                : problems::Method::sph;
+  if (method == "sph")
+    sc.method = problems::Method::sph;
+  else if (method == "asph")
+    sc.method = problems::Method::asph;
+  else if (method == "fem")
+    sc.method = problems::Method::fem;
+  else if (method == "hybrid")
+    sc.method = problems::Method::hybrid;
+  else // a name in method_names with no problems::Method here
+    throw std::logic_error("Method = " + method + " has no problems::Method in io/parameters.cc");
   sc.sph.asph = sc.method == problems::Method::asph;
   if (sc.method == problems::Method::hybrid) {
     ph.enter_subsection("Coupling");
@@ -742,12 +764,24 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
     double count = 1;
     if (b.meshed) {
       for (int c : b.elements) count *= c;
-      count *= std::pow(2.0, sc.dim * b.refinements) * (b.shape == problems::BodySpec::Shape::cylinder ? 5 : 1);
-    } else if (b.shape == problems::BodySpec::Shape::block) {
-      for (int c : b.counts) count *= c;
+      count *= std::pow(2.0, sc.dim * b.refinements) *
+               (b.shape == problems::BodySpec::Shape::cylinder ? 5 : 1);
     } else {
-      count = M_PI * (b.radius / b.spacing) * (b.radius / b.spacing);
-      if (b.shape == problems::BodySpec::Shape::cylinder) count *= b.length / b.spacing;
+      const double across = M_PI * (b.radius / b.spacing) * (b.radius / b.spacing);
+      switch (b.shape) {
+      case problems::BodySpec::Shape::block:
+        for (int c : b.counts)
+          count *= c;
+        break;
+      case problems::BodySpec::Shape::disc_rings:
+        count = across;
+        break;
+      case problems::BodySpec::Shape::cylinder:
+        count = across * b.length / b.spacing;
+        break;
+      case problems::BodySpec::Shape::mesh_file:
+        break; // always meshed (body() refuses particles)
+      }
     }
     particles += count;
   }

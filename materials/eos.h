@@ -77,10 +77,12 @@ private:
 };
 
 /**
- * Mie–Grüneisen on a linear us–up Hugoniot (us = c0 + s up), the constant-Gamma form of
+ * Mie–Grüneisen on a linear us–up Hugoniot (us = c0 + s up), in the constant-Gamma form of
  * Liu & Liu and PySPH: with mu = rho/rho0 - 1,
  *   p_H = rho0 c0^2 mu (1 + mu) / [1 - (s - 1) mu]^2   (mu >= 0),   p_H = rho0 c0^2 mu   (mu < 0),
  *   p   = p_H (1 - Gamma0 mu / 2) + Gamma0 rho e.
+ * p_H is the Hugoniot in closed form; Liu & Liu and PySPH take its cubic expansion in mu,
+ * rho0 c0^2 [mu + (2s - 1) mu^2 + (s - 1)(3s - 1) mu^3], lower by 0.3 % at mu = 0.1 (s = 1.8).
  */
 class MieGruneisen final : public EquationOfState {
 public:
@@ -96,10 +98,10 @@ private:
 /**
  * Tillotson (1962), with eta = rho/rho0, mu = eta - 1, chi = 1/eta - 1, omega = 1 + e / (E0 eta^2):
  *   compressed (mu >= 0), or expanded with e <= E_iv:   P_c = (a + b/omega) rho e + A mu + B mu^2
- *   expanded with e >= E_cv:   P_e = a rho e + [b rho e / omega + A mu exp(-beta chi)] exp(-alpha chi^2)
- *   expanded with E_iv < e < E_cv: the blend linear in e, ((e - E_iv) P_e + (E_cv - e) P_c) / (E_cv - E_iv)
- * The sound speed c^2 = dP/drho|_e + P/rho^2 dP/de|_rho is analytic in each region and floored at
- * c_floor = floor_fraction sqrt(A / rho0).
+ *   expanded with e >= E_cv:   P_e = a rho e + [b rho e / omega + A mu exp(-beta chi)] exp(-alpha
+ * chi^2) expanded with E_iv < e < E_cv: the blend linear in e, ((e - E_iv) P_e + (E_cv - e) P_c) /
+ * (E_cv - E_iv) The sound speed c^2 = dP/drho|_e + P/rho^2 dP/de|_rho is analytic in each region
+ * and floored at c_floor = floor_fraction sqrt(A / rho0).
  *
  * Negative specific energy (below the reference state, which SPH's pairwise energy exchange can
  * reach in a strongly expanding particle): the thermal terms are evaluated at e = 0, i.e. the cold
@@ -107,7 +109,10 @@ private:
  *
  * Strongly expanded states: below rho_cut = cut_ratio rho0 the material is taken as fragmented and
  * carries no tension (P = max(P, 0)); everywhere P >= -tension_limit (spall). Both are parameters;
- * cut_ratio 0 and tension_limit infinite leave the textbook form.
+ * cut_ratio 0 and tension_limit infinite leave the textbook form. The sound speed stays that of
+ * the formulae before the cut and the limit (a clipped P = 0 has no slope, and c would fall to the
+ * floor): the time step stays the material's, and so does the viscosity's linear term in the
+ * fragments.
  */
 class Tillotson final : public EquationOfState {
 public:

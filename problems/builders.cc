@@ -57,11 +57,20 @@ void check_in_front_of_walls(const Scene& scene, std::size_t body,
 }
 
 double body_spacing(const BodySpec& body) {
-  if (body.shape == BodySpec::Shape::disc_rings || body.shape == BodySpec::Shape::cylinder)
+  switch (body.shape) { // no default: a new shape left out is a compiler warning (-Wswitch)
+  case BodySpec::Shape::block: {
+    double dx = std::numeric_limits<double>::infinity();
+    for (std::size_t d = 0; d < body.size.size(); ++d)
+      dx = std::min(dx, body.size[d] / body.counts[d]);
+    return dx;
+  }
+  case BodySpec::Shape::disc_rings:
+  case BodySpec::Shape::cylinder:
     return body.spacing;
-  double dx = std::numeric_limits<double>::infinity();
-  for (std::size_t d = 0; d < body.size.size(); ++d) dx = std::min(dx, body.size[d] / body.counts[d]);
-  return dx;
+  case BodySpec::Shape::mesh_file:
+    break;
+  }
+  throw std::invalid_argument("a body read from a mesh file has no lattice spacing");
 }
 
 namespace {
@@ -91,56 +100,61 @@ void push(sph::Particles<dim>& out, const sph::Vec<dim>& x, double volume, doubl
   out.born[i] = 0;
 }
 
+/// A block: counts[d] cells of size[d] / counts[d] along each axis, a particle at each cell's
+/// centre with the cell's volume.
 template <int dim>
-void add_points(const Scene& scene, const BodySpec& body, sph::Particles<dim>& out) {
-  if (body.shape == BodySpec::Shape::block) {
-    sph::Vec<dim> dx;
-    long total = 1;
+void add_block(const Scene& scene, const BodySpec& body, sph::Particles<dim>& out) {
+  sph::Vec<dim> dx;
+  long total = 1;
+  for (int d = 0; d < dim; ++d) {
+    dx[d] = body.size[d] / body.counts[d];
+    total *= body.counts[d];
+  }
+  const double volume = dx.prod();
+  const double h_dx = body_spacing(body);
+  std::array<int, 3> idx{0, 0, 0};
+  for (long k = 0; k < total; ++k) {
+    long rest = k;
     for (int d = 0; d < dim; ++d) {
-      dx[d] = body.size[d] / body.counts[d];
-      total *= body.counts[d];
+      idx[d] = int(rest % body.counts[d]);
+      rest /= body.counts[d];
     }
-    const double volume = dx.prod();
-    const double h_dx = body_spacing(body);
-    std::array<int, 3> idx{0, 0, 0};
-    for (long k = 0; k < total; ++k) {
-      long rest = k;
-      for (int d = 0; d < dim; ++d) {
-        idx[d] = int(rest % body.counts[d]);
-        rest /= body.counts[d];
-      }
-      sph::Vec<dim> x;
-      for (int d = 0; d < dim; ++d) x[d] = body.lower_corner[d] + (idx[d] + 0.5) * dx[d];
-      push<dim>(out, x, volume, h_dx, scene, body);
-    }
-    return;
+    sph::Vec<dim> x;
+    for (int d = 0; d < dim; ++d)
+      x[d] = body.lower_corner[d] + (idx[d] + 0.5) * dx[d];
+    push<dim>(out, x, volume, h_dx, scene, body);
   }
-  // cylinder (3D, axis along y from the Centre of its lower end): the cubic lattice of spacing dx
-  // across the axis, clipped to the radius, in round(Length / dx) layers along it (the layers'
-  // spacing Length / layers, so that the ends lie where they are given); each particle has its
-  // cell's volume, as a block's do
-  if (body.shape == BodySpec::Shape::cylinder) {
-    if constexpr (dim == 3) {
-      const double dx = body.spacing;
-      const int layers = std::max(1, int(std::lround(body.length / dx)));
-      const double dy = body.length / layers;
-      const int across = int(std::ceil(body.radius / dx));
-      for (int l = 0; l < layers; ++l)
-        for (int a = -across; a < across; ++a)
-          for (int c = -across; c < across; ++c) {
-            const double x = (a + 0.5) * dx, z = (c + 0.5) * dx;
-            if (x * x + z * z >= body.radius * body.radius) continue;
-            const sph::Vec<dim> at(body.centre[0] + x, body.centre[1] + (l + 0.5) * dy,
-                                   body.centre[2] + z);
-            push<dim>(out, at, dx * dx * dy, dx, scene, body);
-          }
-      return;
-    } else {
-      throw std::invalid_argument("cylinder bodies are 3D only");
-    }
+}
+
+/// A cylinder (3D, axis along y from the Centre of its lower end): the cubic lattice of spacing dx
+/// across the axis, clipped to the radius, in round(Length / dx) layers along it (the layers'
+/// spacing Length / layers, so that the ends lie where they are given); each particle has its
+/// cell's volume, as a block's do
+template <int dim>
+void add_cylinder(const Scene& scene, const BodySpec& body, sph::Particles<dim>& out) {
+  if constexpr (dim == 3) {
+    const double dx = body.spacing;
+    const int layers = std::max(1, int(std::lround(body.length / dx)));
+    const double dy = body.length / layers;
+    const int across = int(std::ceil(body.radius / dx));
+    for (int l = 0; l < layers; ++l)
+      for (int a = -across; a < across; ++a)
+        for (int c = -across; c < across; ++c) {
+          const double x = (a + 0.5) * dx, z = (c + 0.5) * dx;
+          if (x * x + z * z >= body.radius * body.radius) continue;
+          const sph::Vec<dim> at(body.centre[0] + x, body.centre[1] + (l + 0.5) * dy,
+                                 body.centre[2] + z);
+          push<dim>(out, at, dx * dx * dy, dx, scene, body);
+        }
+  } else {
+    throw std::invalid_argument("cylinder bodies are 3D only");
   }
-  // disc (2D) on concentric rings of spacing dx: ring k at radius (k + 1/2) dx carries
-  // round(2 pi r / dx) particles of equal share of the ring's area, so the total mass is exact.
+}
+
+/// A disc (2D) on concentric rings of spacing dx: ring k at radius (k + 1/2) dx carries
+/// round(2 pi r / dx) particles of equal share of the ring's area, so the total mass is exact.
+template <int dim>
+void add_disc(const Scene& scene, const BodySpec& body, sph::Particles<dim>& out) {
   if constexpr (dim == 2) {
     const double dx = body.spacing;
     const int rings = int(std::lround(body.radius / dx));
@@ -158,6 +172,20 @@ void add_points(const Scene& scene, const BodySpec& body, sph::Particles<dim>& o
     }
   } else {
     throw std::invalid_argument("disc_rings bodies are 2D only");
+  }
+}
+
+template <int dim>
+void add_points(const Scene& scene, const BodySpec& body, sph::Particles<dim>& out) {
+  switch (body.shape) { // no default: a new shape left out is a compiler warning (-Wswitch)
+  case BodySpec::Shape::block:
+    return add_block<dim>(scene, body, out);
+  case BodySpec::Shape::cylinder:
+    return add_cylinder<dim>(scene, body, out);
+  case BodySpec::Shape::disc_rings:
+    return add_disc<dim>(scene, body, out);
+  case BodySpec::Shape::mesh_file:
+    throw std::invalid_argument("Shape = mesh_file is a meshed body, not one of particles");
   }
 }
 

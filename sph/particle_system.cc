@@ -806,15 +806,18 @@ void ParticleSystem<dim>::begin_step(double dt) {
   // Per particle, in one pass (one thread fork per stage keeps small runs fast):
   // first kick to the half step, radial return, drift, and the predicted end-of-step state
   // (half step + the old rates) at which the new rates are evaluated.
-#pragma omp parallel for schedule(static)
-  for (long li = 0; li < long(n); ++li) {
-    const std::size_t i = std::size_t(li);
+  auto half_kick = [&](std::size_t i) { // with the old rates
     p_.v[i] += hdt * r_.dv[i];
     p_.rho[i] += hdt * r_.drho[i];
     p_.e[i] += hdt * r_.de[i];
     p_.h[i] += hdt * r_.dh[i];
     p_.s[i] += hdt * r_.ds[i];
     bound_scalar_h(i);
+  };
+#pragma omp parallel for schedule(static)
+  for (long li = 0; li < long(n); ++li) {
+    const std::size_t i = std::size_t(li);
+    half_kick(i);
     return_to_yield(i, true);
     if (asph) { // limited at the predicted and the final state, whose G the kernels use
       H_half_[i] = p_.H[i] + hdt * r_.dH[i];
@@ -827,12 +830,7 @@ void ParticleSystem<dim>::begin_step(double dt) {
     h_half_[i] = p_.h[i];
     s_half_[i] = p_.s[i];
     p_.x[i] += dt * p_.v[i];
-    p_.v[i] += hdt * r_.dv[i];
-    p_.rho[i] += hdt * r_.drho[i];
-    p_.e[i] += hdt * r_.de[i];
-    p_.h[i] += hdt * r_.dh[i];
-    p_.s[i] += hdt * r_.ds[i];
-    bound_scalar_h(i);
+    half_kick(i);
     floor_asph_density(i);
     return_to_yield(i, false);
   }

@@ -116,6 +116,16 @@ TEST(Parameters, MaterialNumberOutOfRange) {
   EXPECT_NE(error_of(f).find("Body 1/Material"), std::string::npos) << error_of(f);
 }
 
+TEST(Parameters, JohnsonCookThermalExponentMustBePositive) {
+  // m = 0 would make 1 - T*^m zero at every temperature: a fluid, silently
+  const std::vector<std::string> jc = {"Material 1/Strength=johnson_cook"};
+  EXPECT_EQ(error_of(taylor, jc), "");
+  auto zero = jc;
+  zero.push_back("Material 1/Johnson-Cook/m=0");
+  const auto msg = error_of(taylor, zero);
+  EXPECT_NE(msg.find("Material 1/Johnson-Cook/m must be positive"), std::string::npos) << msg;
+}
+
 TEST(Parameters, ParticleCylinderIsTheClippedLattice) {
   // the 3D Taylor bar as particles, at twice its spacing: radius 5 dx, length 33.5 dx
   const std::string bar = std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_bar_3d/sph.prm";
