@@ -76,6 +76,17 @@ sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,
     momentum += g.mass * g.v; // = the element's share of its nodes' momentum, exactly
   }
 
+  // An element folded over (some sub-cell's volume not positive: the inverted elements a run keeps
+  // to convert) has no volumes to share its mass by, nor Jacobians to shape H from: its particles
+  // take their Gauss points' masses, rho0 dV0, and an isotropic H of their h.
+  const auto cells = solid.sub_cells(c);
+  bool folded = false;
+  double volume = 0;
+  for (const auto& sc : cells) {
+    folded = folded || !(sc.volume > 0);
+    volume += sc.volume;
+  }
+
   sph::Particles<dim> p;
   p.resize(std::size_t(n_out));
   if (options.asph) p.H.resize(std::size_t(n_out));
@@ -83,21 +94,18 @@ sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,
     // one particle at the centre of each sub-cell, with its share of the element's mass by volume
     // (the density is the element's), its Gauss point's stress and history, and the velocity
     // there shifted by a common increment so that the particles take the nodes' momentum share
-    const auto cells = solid.sub_cells(c);
-    double volume = 0;
-    for (const auto& sc : cells) volume += sc.volume;
     Eigen::Matrix<double, dim, 1> carried = Eigen::Matrix<double, dim, 1>::Zero();
     for (int q = 0; q < nq; ++q) {
       const auto& sc = cells[std::size_t(q)];
       const auto& h = solid.qp_history(c, q);
       p.x[q] = sc.x;
       p.v[q] = sc.v;
-      p.m[q] = mass * sc.volume / volume;
+      p.m[q] = folded ? points[q].mass : mass * sc.volume / volume;
       carried += p.m[q] * sc.v;
       p.s[q] = h.s;
       p.eps_p[q] = h.eps_p;
       p.T[q] = h.T;
-      if (options.asph) p.H[q] = sub_cell_smoothing_tensor<dim>(sc, options.h_over_dx);
+      if (options.asph && !folded) p.H[q] = sub_cell_smoothing_tensor<dim>(sc, options.h_over_dx);
     }
     const Eigen::Matrix<double, dim, 1> shift = (momentum - carried) / mass;
     for (int q = 0; q < nq; ++q) p.v[q] += shift;
@@ -117,7 +125,7 @@ sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,
     }
     p.v[0] = momentum / mass;
     p.m[0] = mass;
-    if (options.asph) p.H[0] = element_smoothing_tensor(solid, c, options.h_over_dx);
+    if (options.asph && !folded) p.H[0] = element_smoothing_tensor(solid, c, options.h_over_dx);
   }
   double kinetic = 0;
   for (int q = 0; q < n_out; ++q)
@@ -139,6 +147,7 @@ sph::Particles<dim> convert_element(fem::Solid<dim>& solid, std::size_t c,
     p.origin[q] = int(c);
     p.born[q] = options.time;
     p.h[q] = options.h_over_dx * std::pow(p.m[q] / rho, 1.0 / dim);
+    if (options.asph && folded) p.H[q] = p.h[q] * Eigen::Matrix<double, dim, dim>::Identity();
     p.p[q] = st.p;
     p.c[q] = st.c;
   }

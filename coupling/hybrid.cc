@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <map>
 #include <unordered_map>
@@ -485,9 +486,10 @@ void Hybrid<dim>::advance(double dt, double t_end, long step) {
 }
 
 template <int dim>
-std::string Hybrid<dim>::criterion(std::size_t c, const std::vector<char>& failed) const {
+std::string Hybrid<dim>::criterion(std::size_t c, const std::vector<const char*>& failed) const {
   const auto& k = opt_.criteria;
-  if (failed[c]) return "inverted";
+  if (failed[c])
+    return failed[c]; // inverted, or refused by its EOS: converts whatever the criteria
   if (k.plastic_strain > 0 && solid_.mean_plastic_strain(c) > k.plastic_strain)
     return "plastic strain";
   if (k.jacobian_ratio > 0 && solid_.jacobian_ratio(c) < k.jacobian_ratio) return "jacobian ratio";
@@ -497,9 +499,9 @@ std::string Hybrid<dim>::criterion(std::size_t c, const std::vector<char>& faile
 
 template <int dim>
 std::size_t Hybrid<dim>::convert(double t, long step) {
-  std::vector<char> failed(solid_.n_cells(), 0);
-  for (const long c : solid_.failed_elements())
-    failed[std::size_t(c)] = 1;
+  std::vector<const char*> failed(solid_.n_cells(), nullptr);
+  for (std::size_t k = 0; k < solid_.failed_elements().size(); ++k)
+    failed[std::size_t(solid_.failed_elements()[k])] = solid_.failure_reasons()[k];
   std::vector<std::size_t> cells;
   std::vector<std::string> why;
   for (std::size_t c = 0; c < solid_.n_cells(); ++c) {
@@ -527,6 +529,10 @@ void Hybrid<dim>::convert_now(const std::vector<std::size_t>& cells,
                               const std::vector<std::string>& why, double t, long step) {
   if (cells.empty()) return;
   sph::Particles<dim> born;
+  // an element that fails to convert (its EOS refuses the state) stops the run, after the ones
+  // before it in the batch, already gone from the mesh, have had their particles added: the run's
+  // last frame and checkpoint then hold all the mass
+  std::exception_ptr failure;
   for (std::size_t n = 0; n < cells.size(); ++n) {
     // what the mesh loses, from the element's own shares at its nodes
     const std::size_t c = cells[n];
@@ -535,7 +541,13 @@ void Hybrid<dim>::convert_now(const std::vector<std::size_t>& cells,
     const auto momentum = solid_.momentum_share(c);
     ConvertOptions co = opt_.convert;
     co.time = t;
-    const auto p = convert_element(solid_, c, co);
+    sph::Particles<dim> p;
+    try {
+      p = convert_element(solid_, c, co);
+    } catch (...) {
+      failure = std::current_exception();
+      break;
+    }
     ConversionEvent ev;
     ev.element = long(cells[n]);
     ev.time = t;
@@ -561,6 +573,10 @@ void Hybrid<dim>::convert_now(const std::vector<std::size_t>& cells,
       born.assign(first + i, p, i);
   }
   born.n_real = born.size();
+  if (born.size() == 0) { // the batch's first element failed
+    if (failure) std::rethrow_exception(failure);
+    return;
+  }
   // the interface as the particles will see it (there may have been none before)
   if (particles_.n_real() == 0) {
     particles_.add_particles(born);
@@ -573,6 +589,7 @@ void Hybrid<dim>::convert_now(const std::vector<std::size_t>& cells,
     particles_.add_particles(born);
   }
   apply_reactions();
+  if (failure) std::rethrow_exception(failure);
 }
 
 template <int dim>

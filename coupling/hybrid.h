@@ -40,7 +40,8 @@
 
 namespace coupling {
 
-/// When an element converts; each criterion is off at 0. Inverted elements always convert.
+/// When an element converts; each criterion is off at 0. Elements that inverted, or whose state
+/// their EOS refused, always convert.
 struct Criteria {
   double plastic_strain = 0;  ///< the element's mean equivalent plastic strain above this
   double jacobian_ratio = 0;  ///< min / max det J over its Gauss points below this
@@ -178,7 +179,7 @@ class Hybrid {
   /// Half a step's interface energy into the elements.
   void deposit(double hdt);
   /// Why element c should convert now ("" if it should not).
-  std::string criterion(std::size_t c, const std::vector<char>& failed) const;
+  std::string criterion(std::size_t c, const std::vector<const char*>& failed) const;
   /// Convert cells[n] for reason why[n], log each, hand the particles over.
   void convert_now(const std::vector<std::size_t>& cells, const std::vector<std::string>& why,
                    double t, long step);

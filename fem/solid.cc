@@ -371,8 +371,12 @@ void Solid<dim>::compute_forces(double dt) {
     }
   }
   failed_.clear();
+  failed_why_.clear();
   for (long c = 0; c < n; ++c)
-    if (bad[c]) failed_.push_back(c);
+    if (bad[c]) {
+      failed_.push_back(c);
+      failed_why_.push_back(bad[c] == 1 ? "inverted" : "equation of state");
+    }
   if (!failed_.empty() && opt_.keep_failed) {
     for (const long c : failed_) // left out of this step's forces; the caller converts them
       for (auto& f : cell_force_[c])

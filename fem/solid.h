@@ -150,6 +150,9 @@ class Solid {
   /// With FemOptions::keep_failed: the elements of the last update that inverted or reached a
   /// non-physical state (their forces are left out of this step).
   const std::vector<long>& failed_elements() const { return failed_; }
+  /// Why each of failed_elements() failed: "inverted" (a non-positive Jacobian) or
+  /// "equation of state" (the EOS refused its density and energy).
+  const std::vector<const char*>& failure_reasons() const { return failed_why_; }
   /// Prescribed motion over dt with these nodal velocities (no kicks, no walls), then the element
   /// update and forces as in advance(): for tests and driven boundaries.
   void move_nodes(const std::vector<Vec<dim>>& velocity, double dt);
@@ -301,6 +304,7 @@ class Solid {
   std::vector<Vec<dim>> f_int_; ///< internal force on each node (sum of its elements')
   std::vector<Vec<dim>> f_ext_; ///< external force on each node (empty: none)
   std::vector<long> failed_;    ///< see failed_elements()
+  std::vector<const char*> failed_why_; ///< see failure_reasons()
   /// a_k = (f_int + f_ext) / m_k (0 for a massless node).
   void update_acceleration(std::size_t k);
   long steps_ = 0;

@@ -432,8 +432,9 @@ FemCheckpoint<dim> read_fem_checkpoint(const std::string& path) {
 namespace {
 
 constexpr const char* hybrid_format_name = "impact-hybrid-checkpoint-6";
-const std::vector<std::string> criteria{"inverted", "plastic strain", "jacobian ratio", "time step",
-                                        "at start"};
+// (a criterion's code is its place here: new ones go at the end, so older checkpoints still read)
+const std::vector<std::string> criteria{"inverted",  "plastic strain", "jacobian ratio",
+                                        "time step", "at start",       "equation of state"};
 using EventRow = Eigen::Matrix<double, 17, 1>;
 } // namespace
 

@@ -174,25 +174,119 @@ TEST(Hybrid, ElementsPastTheirLimitConvertAndAreLogged) {
 }
 
 TEST(Hybrid, AnInvertedElementConvertsInsteadOfStoppingTheRun) {
-  // one node of a 2 x 2 mesh driven through the opposite side of its element in one step
+  // One node of a 2 x 2 mesh driven through its element in one step, by three distances: past the
+  // far corner (3 mm, all four sub-cells still of positive volume, one turned inside out) and
+  // into the element (1.5 and 0.8 mm: some sub-cells of negative volume). The element converts
+  // into 4 particles, SPH and ASPH, each of positive mass, finite h and positive definite H, which
+  // together carry the element's mass. (Shared by volume, the folded sub-cells' particles had
+  // negative masses and NaN h, and the run stopped on them.)
+  for (const double move : {3e-3, 1.5e-3, 0.8e-3})
+    for (const bool asph : {false, true}) {
+      SCOPED_TRACE("corner moved " + std::to_string(move * 1e3) + " mm, " +
+                   (asph ? "ASPH" : "SPH"));
+      const auto mesh = block_at_rest(2, 2, 2e-3, 2e-3);
+      fem::Solid<2>& solid = *mesh;
+      sph::SphOptions so;
+      so.asph = asph;
+      sph::ParticleSystem<2> particles({iron()}, so, {}, {});
+      coupling::HybridOptions opt; // no criterion: only inversion converts
+      opt.convert.asph = asph;
+      coupling::Hybrid<2> hybrid(solid, particles, opt);
+      hybrid.initialise();
+      double element_mass = 0;
+      for (const auto& g : solid.gauss_points(0))
+        element_mass += g.mass;
+      std::vector<fem::Vec<2>> v(solid.n_nodes(), fem::Vec<2>::Zero());
+      std::size_t corner = 0; // the node at the origin: a corner of element 0 only
+      for (std::size_t k = 0; k < solid.n_nodes(); ++k)
+        if (solid.positions()[k].norm() < 1e-12) corner = k;
+      v[corner] = fem::Vec<2>(move, move) / 1e-6;
+      solid.move_nodes(v, 1e-6);
+      ASSERT_EQ(solid.failed_elements().size(), 1u);
+      ASSERT_EQ(solid.failed_elements()[0], 0L);
+      EXPECT_EQ(hybrid.convert(1e-6, 1), 1u);
+      ASSERT_EQ(hybrid.log().size(), 1u);
+      EXPECT_EQ(hybrid.log()[0].criterion, "inverted");
+      EXPECT_EQ(hybrid.log()[0].element, 0);
+      EXPECT_EQ(solid.n_alive(), 3u);
+      ASSERT_EQ(particles.n_real(), 4u);
+      const auto& p = particles.particles();
+      double mass = 0;
+      for (std::size_t i = 0; i < 4; ++i) {
+        EXPECT_GT(p.m[i], 0) << "particle " << i;
+        EXPECT_TRUE(std::isfinite(p.h[i]) && p.h[i] > 0) << "particle " << i << ": h " << p.h[i];
+        if (asph) {
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(p.H[i]);
+          EXPECT_TRUE(p.H[i].allFinite() && es.eigenvalues().minCoeff() > 0) << "particle " << i;
+        }
+        mass += p.m[i];
+      }
+      EXPECT_NEAR(mass, element_mass, 1e-14 * element_mass);
+    }
+}
+
+TEST(Hybrid, AnElementItsEosRefusesConvertsAndIsLoggedSo) {
+  // The corner node of element 0 (1 x 1 mm) moved 0.6 mm towards the opposite corner: the element
+  // keeps a positive Jacobian but falls to 0.4 of its volume, a compression mu = 1.5 beyond the
+  // Hugoniot's limit 1 / (s - 1) = 1.25 of iron's Mie-Gruneisen EOS, which refuses it
   const auto mesh = block_at_rest(2, 2, 2e-3, 2e-3);
   fem::Solid<2>& solid = *mesh;
   sph::ParticleSystem<2> particles({iron()}, {}, {}, {});
-  coupling::Hybrid<2> hybrid(solid, particles, {}); // no criterion: only inversion converts
+  coupling::Hybrid<2> hybrid(solid, particles, {});
   hybrid.initialise();
   std::vector<fem::Vec<2>> v(solid.n_nodes(), fem::Vec<2>::Zero());
-  std::size_t corner = 0; // the node at the origin: a corner of element 0 only
   for (std::size_t k = 0; k < solid.n_nodes(); ++k)
-    if (solid.positions()[k].norm() < 1e-12) corner = k;
-  v[corner] = fem::Vec<2>(3e-3, 3e-3) / 1e-6; // past the element's far corner in 1 us
+    if (solid.positions()[k].norm() < 1e-12) v[k] = fem::Vec<2>(0.6e-3, 0.6e-3) / 1e-6;
   solid.move_nodes(v, 1e-6);
-  ASSERT_EQ(solid.failed_elements().size(), 1u);
+  ASSERT_EQ(solid.failed_elements(), std::vector<long>{0});
+  EXPECT_STREQ(solid.failure_reasons()[0], "equation of state");
   EXPECT_EQ(hybrid.convert(1e-6, 1), 1u);
   ASSERT_EQ(hybrid.log().size(), 1u);
-  EXPECT_EQ(hybrid.log()[0].criterion, "inverted");
-  EXPECT_EQ(hybrid.log()[0].element, solid.failed_elements()[0]);
-  EXPECT_EQ(solid.n_alive(), 3u);
+  EXPECT_EQ(hybrid.log()[0].criterion, "equation of state");
+}
+
+/// Iron whose EOS, once `refuse` is set, refuses every state (as one refuses a state beyond its
+/// range): to make a conversion fail on demand.
+struct RefusingIron final : materials::EquationOfState {
+  std::shared_ptr<bool> refuse = std::make_shared<bool>(false);
+  materials::MieGruneisen iron{7850, 3630, 1.8, 1.81};
+  materials::EosState evaluate(double rho, double e) const override {
+    if (*refuse) throw materials::NonPhysicalState("refused on demand");
+    return iron.evaluate(rho, e);
+  }
+  double reference_density() const override { return 7850; }
+  std::string name() const override { return "refusing_iron"; }
+};
+
+TEST(Hybrid, AConversionThatFailsPartWayKeepsTheMassOfTheElementsBeforeIt) {
+  // A 2 x 2 mesh at rest, its upper-right element of an iron whose EOS then refuses every state.
+  // Converting elements 0 and 3 in one batch: 0 converts, 3 throws. The error reaches the caller
+  // (the run loop writes its last frame and checkpoint), with element 0's particles added: before,
+  // element 0 was gone from the mesh and its particles were never added, so the frame lacked its
+  // mass.
+  auto eos = std::make_shared<RefusingIron>();
+  materials::Material refusing = iron();
+  refusing.eos = eos;
+  fem::FemOptions keep;
+  keep.keep_failed = true;
+  fem::Solid<2> solid({iron(), refusing}, keep, {});
+  dealii::GridGenerator::subdivided_hyper_rectangle(
+      solid.triangulation(), {2u, 2u}, dealii::Point<2>(0, 0), dealii::Point<2>(2e-3, 2e-3));
+  for (const auto& cell : solid.triangulation().active_cell_iterators())
+    if (cell->center()[0] > 1e-3 && cell->center()[1] > 1e-3) cell->set_material_id(1);
+  solid.setup({{0, Eigen::Vector2d::Zero(), 0.0}, {1, Eigen::Vector2d::Zero(), 0.0}});
+  ASSERT_EQ(solid.cell_material(3), 1);
+  sph::ParticleSystem<2> particles({iron(), refusing}, {}, {}, {});
+  coupling::Hybrid<2> hybrid(solid, particles, {});
+  hybrid.initialise();
+  const double mass = hybrid.totals().mass;
+  *eos->refuse = true;
+  EXPECT_THROW(hybrid.convert_elements({0, 3}, 0.0, 0, "test"), fem::ElementError);
+  EXPECT_EQ(hybrid.log().size(), 1u);
   EXPECT_EQ(particles.n_real(), 4u);
+  EXPECT_EQ(solid.n_alive(), 3u);
+  EXPECT_TRUE(solid.alive(3));
+  EXPECT_NEAR(hybrid.totals().mass, mass, 1e-14 * mass);
 }
 
 TEST(Hybrid, ParticlesBesideTheMeshKeepTheirOwnSmoothingTensor) {
