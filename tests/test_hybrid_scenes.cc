@@ -2,7 +2,8 @@
  * @file tests/test_hybrid_scenes.cc
  * @brief Hybrid scenes through the scene reader and the run loop: the Taylor plate's mesh
  *        converted whole at t = 0 behaves like the same plate built as particles, and keeps a
- *        uniform stress.
+ *        uniform stress; runs are bitwise the same for one and two threads, and through a restart
+ *        (the Taylor plate, the penetration and the 3D bar).
  */
 #include "apps/simulation.h"
 #include "io/checkpoint.h"
@@ -101,23 +102,34 @@ TEST(HybridScenes, ConversionKeepsAUniformStress) {
 
 namespace {
 
-/// The checkpoint after `steps` steps of the hybrid Taylor plate with this kind of interface point
-/// (written to dir/name_mode), optionally from a restart.
-io::HybridCheckpoint<2> hybrid_plate(long steps, const std::string& mode, const std::string& name,
+/// The checkpoint after `steps` steps of a hybrid scene (problems/SCENE/hybrid.prm, with
+/// `overrides`), written to dir/out, optionally from a restart.
+template <int dim>
+io::HybridCheckpoint<dim> hybrid_run(const std::string& scene_name, long steps,
+                                     std::vector<std::string> overrides, const std::string& out,
                                      int threads, const std::string& restart = "") {
-  auto scene = io::read_scene(std::string(IMPACT_SOURCE_DIR) + "/problems/taylor_plate/hybrid.prm",
-                              {"Time/Maximum steps=" + std::to_string(steps),
-                               "Output/Write frames=false", "Coupling/Interface points=" + mode});
-  scene.output_dir = (dir / (name + "_" + mode)).string();
+  overrides.push_back("Time/Maximum steps=" + std::to_string(steps));
+  overrides.push_back("Output/Write frames=false");
+  auto scene = io::read_scene(
+      std::string(IMPACT_SOURCE_DIR) + "/problems/" + scene_name + "/hybrid.prm", overrides);
+  scene.output_dir = (dir / out).string();
   scene.quiet = true;
   scene.threads = threads;
   scene.restart_file = restart;
   app::run_scene(scene);
-  return io::read_hybrid_checkpoint<2>(scene.output_dir + "/checkpoint.h5");
+  return io::read_hybrid_checkpoint<dim>(scene.output_dir + "/checkpoint.h5");
+}
+
+/// The hybrid Taylor plate with this kind of interface point, written to dir/name_mode.
+io::HybridCheckpoint<2> hybrid_plate(long steps, const std::string& mode, const std::string& name,
+                                     int threads, const std::string& restart = "") {
+  return hybrid_run<2>("taylor_plate", steps, {"Coupling/Interface points=" + mode},
+                       name + "_" + mode, threads, restart);
 }
 
 /// Particles, mesh, conversions and interface work equal to the bit.
-void expect_same_state(const io::HybridCheckpoint<2>& a, const io::HybridCheckpoint<2>& b,
+template <int dim>
+void expect_same_state(const io::HybridCheckpoint<dim>& a, const io::HybridCheckpoint<dim>& b,
                        const std::string& mode) {
   auto same = [](const auto& u, const auto& v) {
     return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
@@ -132,6 +144,26 @@ void expect_same_state(const io::HybridCheckpoint<2>& a, const io::HybridCheckpo
   EXPECT_TRUE(same(a.mesh.alive, b.mesh.alive)) << mode;
   EXPECT_EQ(a.coupling.log.size(), b.coupling.log.size()) << mode;
   EXPECT_EQ(a.coupling.work, b.coupling.work) << mode;
+  EXPECT_EQ(a.coupling.heat, b.coupling.heat) << mode;
+}
+
+/// `steps` steps in one run against `first` steps, a checkpoint and the rest from it: elements
+/// must convert before the checkpoint and after it.
+template <int dim>
+void expect_restart_bitwise(const std::string& scene_name, long first_steps, long steps,
+                            const std::vector<std::string>& overrides, const std::string& tag) {
+  const auto whole = hybrid_run<dim>(scene_name, steps, overrides, tag + "_whole", 0);
+  const auto first = hybrid_run<dim>(scene_name, first_steps, overrides, tag + "_first", 0);
+  const auto resumed = hybrid_run<dim>(scene_name, steps, overrides, tag + "_resumed", 0,
+                                       (dir / (tag + "_first") / "checkpoint.h5").string());
+  ASSERT_GT(first.coupling.log.size(), 0u) << tag; // the checkpoint has converted particles
+  ASSERT_GT(whole.coupling.log.size(), first.coupling.log.size()) << tag; // more convert after
+  EXPECT_EQ(resumed.step, steps) << tag;
+  EXPECT_TRUE(fs::exists(dir / (tag + "_resumed") /
+                         ("history_restart_" + std::to_string(first_steps) + ".csv")))
+      << tag;
+  EXPECT_EQ(whole.time, resumed.time) << tag;
+  expect_same_state(whole, resumed, tag);
 }
 
 } // namespace
@@ -168,4 +200,16 @@ TEST(HybridScenes, RestartContinuesBitwise) {
   const std::string path = (dir / "whole_nodes" / "checkpoint.h5").string();
   EXPECT_THROW(io::read_checkpoint<2>(path), io::CheckpointError);
   EXPECT_THROW(io::read_fem_checkpoint<2>(path), io::CheckpointError);
+}
+
+TEST(HybridScenes, RestartContinuesBitwiseThroughThePenetrationAndThe3DBar) {
+  // Beyond the Taylor plate: the penetration, whose projectile is particles from the start, with
+  // artificial stress and one particle per element (SPH, nodes; ASPH, sub-cells), and the 3D bar
+  // (sub-cells), each through a checkpoint with elements converting on both sides of it
+  expect_restart_bitwise<2>("plate_penetration", 250, 400, {}, "penetration_sph");
+  expect_restart_bitwise<2>(
+      "plate_penetration", 170, 300,
+      {"Coupling/Particle method=asph", "Coupling/Interface points=sub-cells"}, "penetration_asph");
+  expect_restart_bitwise<3>("taylor_bar_3d", 1100, 1800, {"Coupling/Interface points=sub-cells"},
+                            "bar_3d");
 }
