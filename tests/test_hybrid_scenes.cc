@@ -179,6 +179,22 @@ TEST(HybridScenes, RunIsBitwiseIdenticalForOneAndTwoThreads) {
   }
 }
 
+TEST(HybridScenes, PenetrationAnd3DBarAreBitwiseIdenticalForOneAndTwoThreads) {
+  // the penetration (ASPH, sub-cells, artificial stress, particles from the start) and the 3D bar
+  // (sub-cells), past conversions
+  const std::vector<std::string> asph = {"Coupling/Particle method=asph",
+                                         "Coupling/Interface points=sub-cells"};
+  const auto one = hybrid_run<2>("plate_penetration", 300, asph, "pen_threads_1", 1),
+             two = hybrid_run<2>("plate_penetration", 300, asph, "pen_threads_2", 2);
+  ASSERT_GT(one.coupling.log.size(), 0u);
+  expect_same_state(one, two, "penetration");
+  const std::vector<std::string> sub = {"Coupling/Interface points=sub-cells"};
+  const auto bar_one = hybrid_run<3>("taylor_bar_3d", 1100, sub, "bar_threads_1", 1),
+             bar_two = hybrid_run<3>("taylor_bar_3d", 1100, sub, "bar_threads_2", 2);
+  ASSERT_GT(bar_one.coupling.log.size(), 0u);
+  expect_same_state(bar_one, bar_two, "3D bar");
+}
+
 TEST(HybridScenes, RestartContinuesBitwise) {
   // 800 steps of the hybrid Taylor plate (elements convert from step ~357 on) in one run equal
   // 400 steps, a checkpoint, and 400 more from it; with either kind of interface point
