@@ -524,8 +524,7 @@ public:
       b.centre = get_doubles(ph_, "Centre");
       require_length(sec, "Centre", b.centre.size(), dim);
     }
-    // a switch with no default: a new BodySpec::Shape left out here is a compiler warning
-    // (-Wswitch)
+    // no default: a new BodySpec::Shape left out here is a compiler warning (-Wswitch)
     switch (b.shape) {
     case problems::BodySpec::Shape::block: {
       b.lower_corner = get_doubles(ph_, "Lower corner");
@@ -767,17 +766,16 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
       count *= std::pow(2.0, sc.dim * b.refinements) *
                (b.shape == problems::BodySpec::Shape::cylinder ? 5 : 1);
     } else {
-      const double across = M_PI * (b.radius / b.spacing) * (b.radius / b.spacing);
       switch (b.shape) {
       case problems::BodySpec::Shape::block:
         for (int c : b.counts)
           count *= c;
         break;
-      case problems::BodySpec::Shape::disc_rings:
-        count = across;
-        break;
       case problems::BodySpec::Shape::cylinder:
-        count = across * b.length / b.spacing;
+        count = b.length / b.spacing; // layers, each a disc's worth
+        [[fallthrough]];
+      case problems::BodySpec::Shape::disc_rings:
+        count *= M_PI * (b.radius / b.spacing) * (b.radius / b.spacing);
         break;
       case problems::BodySpec::Shape::mesh_file:
         break; // always meshed (body() refuses particles)
