@@ -848,8 +848,8 @@ void ParticleSystem<dim>::end_step(double dt) {
   compute_rates();
   auto integrate_start = std::chrono::steady_clock::now();
 
-  // second kick with the new rates, radial return, and p, c of the end-of-step state
-  p_.resize(n);
+  // second kick with the new rates, radial return, and p, c of the end-of-step state (the wall
+  // ghosts and interface points stay appended until the ideal-H update has read their positions)
 #pragma omp parallel for schedule(static)
   for (long li = 0; li < long(n); ++li) {
     const std::size_t i = std::size_t(li);
@@ -872,6 +872,7 @@ void ParticleSystem<dim>::end_step(double dt) {
   if (smooth_due_) smooth_tensor_field();
   smooth_due_ = false;
   if (asph && opt_.ideal_h) ideal_h_update();
+  p_.resize(n);
   evaluate_eos();
 }
 
@@ -947,6 +948,7 @@ const char* ParticleSystem<dim>::bad_quantity(std::size_t i) const {
   if (!p_.s[i].allFinite()) return "deviatoric stress";
   if (opt_.asph && !p_.H[i].allFinite()) return "smoothing tensor";
   if (!std::isfinite(p_.p[i])) return "pressure";
+  if (!std::isfinite(p_.c[i])) return "sound speed";
   return nullptr;
 }
 

@@ -347,3 +347,36 @@ TEST(AsphIdealH, FindsTheSpacingOfAnAnisotropicLattice) {
   }
   EXPECT_GT(checked, 100);
 }
+
+TEST(AsphIdealH, CountsTheWallGhostsAsNeighbours) {
+  // A square lattice at rest on a ghost wall, H starting at 1.2 dx I: the ideal-H update must see
+  // the wall's mirrored rows, so that the rows next to the wall keep their round H. (Without the
+  // ghosts the first row's second moment lacks the rows below it, and H stretches towards the
+  // wall.)
+  problems::Scene sc;
+  sc.dim = 2;
+  sc.smoothing_factor = 1.2;
+  sc.sph.asph = true;
+  sc.sph.ideal_h = true;
+  sc.sph.ideal_h_blend = 0.5;
+  sc.sph.g_smoothing_interval = 0;
+  const double dx = 1e-3;
+  set_linear_lattice(sc, 0.0, 20, dx, 0.0);
+  sc.bodies[0].lower_corner = {-10 * dx, 0};
+  sc.walls = {problems::WallSpec{{0, 0}, {0, 1}}};
+  sph::ParticleSystem<2> sys(sc.materials, sc.sph, problems::build_walls<2>(sc),
+                             problems::build_particles<2>(sc));
+  sys.initialise();
+  for (int k = 0; k < 40; ++k)
+    sys.advance(1e-9);
+  const auto& p = sys.particles();
+  int checked = 0;
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    if (std::abs(p.x[i][0]) > 6 * dx || p.x[i][1] > 3 * dx) continue; // the three rows at the wall
+    ++checked;
+    EXPECT_NEAR(p.H[i](1, 1) / p.H[i](0, 0), 1.0, 0.02) << "particle " << i << "\n" << p.H[i];
+    EXPECT_NEAR(p.H[i](0, 0), 1.2 * dx, 0.03 * 1.2 * dx) << "particle " << i;
+    EXPECT_LT(std::abs(p.H[i](0, 1)), 0.01 * p.H[i](1, 1)) << "particle " << i;
+  }
+  EXPECT_EQ(checked, 36);
+}
