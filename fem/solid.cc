@@ -301,10 +301,14 @@ void Solid<dim>::compute_forces(double dt) {
     // carried s_old on the step's start mesh and carry s on its end mesh, and the mid-step volume
     // is their mean to second order (the end-of-step volume books s_old : D (V_end - V_start) dt /
     // 2 too much a step, an error of first order in the step wherever the volume changes)
+    // (the new history is kept aside until the EOS has taken the element's state: an element it
+    // refuses keeps its start-of-step stress, plastic strain and temperature with its energy)
     double dev_power = 0;
-    if (dt > 0 && mat.has_strength())
+    const bool deviatoric = dt > 0 && mat.has_strength();
+    std::array<QuadraturePointHistory, qpoints_per_cell> next;
+    if (deviatoric)
       for (int q = 0; q < qpoints_per_cell; ++q) {
-        auto& h = history(std::size_t(c), q);
+        auto& h = next[q] = history(std::size_t(c), q);
         const Mat3 L3 = embed<dim>(L[q]);
         const Mat3 D = materials::sym(L3);
         const Mat3 s_old = h.s;
@@ -345,6 +349,9 @@ void Solid<dim>::compute_forces(double dt) {
       bad[c] = 2; // the EOS refused its density and energy
       continue;
     }
+    if (deviatoric)
+      for (int q = 0; q < qpoints_per_cell; ++q)
+        history(std::size_t(c), q) = next[q];
     volume_[c] = volume;
     rho_[c] = rho;
     q_[c] = q_visc;

@@ -240,6 +240,12 @@ TEST(Hybrid, AnElementItsEosRefusesConvertsAndIsLoggedSo) {
   solid.move_nodes(v, 1e-6);
   ASSERT_EQ(solid.failed_elements(), std::vector<long>{0});
   EXPECT_STREQ(solid.failure_reasons()[0], "equation of state");
+  // it keeps the stress, plastic strain and temperature that go with its (start-of-step) energy
+  // (the step's increment, from a velocity gradient of order 6e5 /s, would have put it at yield)
+  for (int q = 0; q < 4; ++q) {
+    EXPECT_EQ(solid.qp_history(0, q).s.norm(), 0.0) << "Gauss point " << q;
+    EXPECT_EQ(solid.qp_history(0, q).eps_p, 0.0) << "Gauss point " << q;
+  }
   EXPECT_EQ(hybrid.convert(1e-6, 1), 1u);
   ASSERT_EQ(hybrid.log().size(), 1u);
   EXPECT_EQ(hybrid.log()[0].criterion, "equation of state");
