@@ -107,8 +107,12 @@ void print_preview(const problems::Scene& scene, const app::Preview& p) {
                 m.eos ? m.eos->name().c_str() : "no EOS",
                 m.strength && m.has_strength() ? m.strength->name().c_str() : "no strength");
   // (the step changes as the run goes: an estimate of the steps, not a promise)
-  std::printf("  first step %.4g s (%s, %s); End time %g s at that step: %.0f steps\n", p.dt,
-              p.reason.c_str(), p.where.c_str(), scene.end_time, std::ceil(scene.end_time / p.dt));
+  if (std::isinf(p.dt))
+    std::printf("  first step: none limits it (every wave speed is zero): the run would stop\n");
+  else
+    std::printf("  first step %.4g s (%s, %s); End time %g s at that step: %.0f steps\n", p.dt,
+                p.reason.c_str(), p.where.c_str(), scene.end_time,
+                std::ceil(scene.end_time / p.dt));
   std::printf("  output directory %s (check writes nothing)\n", scene.output_dir.c_str());
 }
 

@@ -112,9 +112,10 @@ struct StepLimit {
  *   void output_failed(const std::string& why);  a file could not be written: the present state's
  *                                            checkpoint and the summary, each if it can be
  * and sees t and step advance through the references it was given. The model holds the state at
- * the start and every `hold_interval` steps once a check has passed, so a run that stops leaves
- * a checkpoint of a good state at most that many steps back, from which a restart reproduces the
- * failure (a restart continues bitwise).
+ * the start, every `hold_interval` steps and at every periodic checkpoint, once a check has passed,
+ * so a run that stops leaves a checkpoint of a good state at most that many steps back, and no
+ * older than the last periodic one, from which a restart reproduces the failure (a restart
+ * continues bitwise).
  */
 constexpr long hold_interval = 100;
 
@@ -167,6 +168,11 @@ StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, lon
       }
       const double floor = std::max(scene.min_dt, scene.min_dt_fraction * dt_first);
       // (a zero step is below any floor: a first step of 0 would set the floor itself to 0)
+      if (std::isinf(limit.dt))
+        throw sph::StateError("the stable time step is infinite: no particle or element limits it "
+                              "(every wave speed is zero and nothing accelerates: a cold ideal "
+                              "gas, or a zero sound speed c0, say)",
+                              -1);
       if (!(limit.dt >= floor) || !(limit.dt > 0)) {
         std::ostringstream msg;
         msg << "the stable time step " << limit.dt << " s (" << limit.reason << " at "
@@ -183,10 +189,12 @@ StepLimit step_to_end(const problems::Scene& scene, Model& model, double& t, lon
       t += dt;
       ++step;
       model.check();
-      if (step % hold_interval == 0) model.hold();
+      const bool checkpoint_due =
+          scene.checkpoint_interval > 0 && step % scene.checkpoint_interval == 0;
+      // (held at each checkpoint too: the error path's checkpoint is never older than one on disk)
+      if (step % hold_interval == 0 || checkpoint_due) model.hold();
       if (scene.frame_interval > 0 && step % scene.frame_interval == 0) model.frame();
-      if (scene.checkpoint_interval > 0 && step % scene.checkpoint_interval == 0)
-        model.checkpoint();
+      if (checkpoint_due) model.checkpoint();
       if (progress.due()) progress.update(step, t, dt, where(limit), model.alive());
     }
     model.frame(); // the end state's (or the interrupted run's) frame and checkpoint

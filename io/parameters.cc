@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -51,7 +52,7 @@ void declare_material(ParameterHandler& ph) {
   ph.enter_subsection("Mie-Gruneisen");
   ph.declare_entry("Reference density", "0", Patterns::Double(0),
                    "rho0 [kg/m^3]; 0 takes the material's Density");
-  ph.declare_entry("c0", "3630", Patterns::Double(0), "bulk sound speed [m/s]");
+  ph.declare_entry("c0", "3630", Patterns::Double(1e-12), "bulk sound speed [m/s]");
   ph.declare_entry("s", "1.8", Patterns::Double(0, 10), "slope of the us-up Hugoniot");
   ph.declare_entry("Gamma0", "1.81", Patterns::Double(0, 10), "Grueneisen coefficient");
   ph.leave_subsection();
@@ -358,10 +359,20 @@ void parse(ParameterHandler& ph, const std::string& file, bool lenient) {
   }
 }
 
+/// A number its entry's pattern accepted. (deal.II's string_to_double refuses what strtod flags as
+/// out of range, and that includes the subnormal numbers, 1e-320 say, which the pattern lets pass.)
+double to_real(const std::string& s) {
+  return std::strtod(s.c_str(), nullptr);
+}
+
+double get_real(const ParameterHandler& ph, const std::string& key) {
+  return to_real(ph.get(key));
+}
+
 std::vector<double> get_doubles(ParameterHandler& ph, const std::string& key) {
   std::vector<double> out;
   for (const auto& s : dealii::Utilities::split_string_list(ph.get(key), ','))
-    out.push_back(dealii::Utilities::string_to_double(s));
+    out.push_back(to_real(s));
   return out;
 }
 
@@ -389,31 +400,31 @@ public:
     const std::string sec = "Material " + std::to_string(k);
     ph_.enter_subsection(sec);
     m.name = ph_.get("Name");
-    m.density = ph_.get_double("Density");
+    m.density = get_real(ph_, "Density");
     const std::string eos = ph_.get("Equation of state");
     if (eos == "mie_gruneisen") {
       ph_.enter_subsection("Mie-Gruneisen");
-      const double rho0 = ph_.get_double("Reference density");
+      const double rho0 = get_real(ph_, "Reference density");
       m.eos = std::make_shared<materials::MieGruneisen>(rho0 > 0 ? rho0 : m.density,
-                                                        ph_.get_double("c0"), ph_.get_double("s"),
-                                                        ph_.get_double("Gamma0"));
+                                                        get_real(ph_, "c0"), get_real(ph_, "s"),
+                                                        get_real(ph_, "Gamma0"));
       ph_.leave_subsection();
     } else if (eos == "tillotson") {
       ph_.enter_subsection("Tillotson");
       materials::Tillotson::Parameters q;
-      const double rho0 = ph_.get_double("Reference density");
+      const double rho0 = get_real(ph_, "Reference density");
       q.rho0 = rho0 > 0 ? rho0 : m.density;
-      q.a = ph_.get_double("a");
-      q.b = ph_.get_double("b");
-      q.A = ph_.get_double("A");
-      q.B = ph_.get_double("B");
-      q.alpha = ph_.get_double("alpha");
-      q.beta = ph_.get_double("beta");
-      q.E0 = ph_.get_double("E0");
-      q.E_iv = ph_.get_double("E_iv");
-      q.E_cv = ph_.get_double("E_cv");
-      q.cut_ratio = ph_.get_double("Cut-off density ratio");
-      const double limit = ph_.get_double("Tension limit");
+      q.a = get_real(ph_, "a");
+      q.b = get_real(ph_, "b");
+      q.A = get_real(ph_, "A");
+      q.B = get_real(ph_, "B");
+      q.alpha = get_real(ph_, "alpha");
+      q.beta = get_real(ph_, "beta");
+      q.E0 = get_real(ph_, "E0");
+      q.E_iv = get_real(ph_, "E_iv");
+      q.E_cv = get_real(ph_, "E_cv");
+      q.cut_ratio = get_real(ph_, "Cut-off density ratio");
+      const double limit = get_real(ph_, "Tension limit");
       if (limit > 0) q.tension_limit = limit;
       ph_.leave_subsection();
       if (!(q.E_cv > q.E_iv))
@@ -421,23 +432,23 @@ public:
       m.eos = std::make_shared<materials::Tillotson>(q);
     } else if (eos == "ideal_gas") {
       ph_.enter_subsection("Ideal gas");
-      m.eos = std::make_shared<materials::IdealGas>(ph_.get_double("gamma"), m.density);
+      m.eos = std::make_shared<materials::IdealGas>(get_real(ph_, "gamma"), m.density);
       ph_.leave_subsection();
     } else if (eos == "stiffened_gas") {
       ph_.enter_subsection("Stiffened gas");
-      m.eos = std::make_shared<materials::StiffenedGas>(ph_.get_double("gamma"),
-                                                        ph_.get_double("p_inf"), m.density);
+      m.eos = std::make_shared<materials::StiffenedGas>(get_real(ph_, "gamma"),
+                                                        get_real(ph_, "p_inf"), m.density);
       ph_.leave_subsection();
     } else if (eos == "linear") {
       ph_.enter_subsection("Linear");
-      m.eos = std::make_shared<materials::LinearEos>(m.density, ph_.get_double("c0"));
+      m.eos = std::make_shared<materials::LinearEos>(m.density, get_real(ph_, "c0"));
       ph_.leave_subsection();
     } else { // a name in eos_names with no builder here: the code's fault, not the scene's
       throw std::logic_error(sec + "/Equation of state = " + eos +
                              " has no builder in io/parameters.cc");
     }
     const std::string strength = ph_.get("Strength");
-    const double g = ph_.get_double("Shear modulus");
+    const double g = get_real(ph_, "Shear modulus");
     if (strength != "none" && !(g > 0))
       throw ParameterError(file_ + ": " + sec + "/Shear modulus must be > 0 with Strength = " +
                            strength);
@@ -445,18 +456,18 @@ public:
       m.strength = std::make_shared<materials::NoStrength>();
     } else if (strength == "elastic_perfectly_plastic") {
       m.strength =
-          std::make_shared<materials::ElasticPerfectlyPlastic>(g, ph_.get_double("Yield stress"));
+          std::make_shared<materials::ElasticPerfectlyPlastic>(g, get_real(ph_, "Yield stress"));
     } else if (strength == "johnson_cook") {
       ph_.enter_subsection("Johnson-Cook");
       materials::JohnsonCook::Parameters jc{g,
-                                            ph_.get_double("A"),
-                                            ph_.get_double("B"),
-                                            ph_.get_double("n"),
-                                            ph_.get_double("C"),
-                                            ph_.get_double("m"),
-                                            ph_.get_double("Reference temperature"),
-                                            ph_.get_double("Melting temperature"),
-                                            ph_.get_double("Reference strain rate")};
+                                            get_real(ph_, "A"),
+                                            get_real(ph_, "B"),
+                                            get_real(ph_, "n"),
+                                            get_real(ph_, "C"),
+                                            get_real(ph_, "m"),
+                                            get_real(ph_, "Reference temperature"),
+                                            get_real(ph_, "Melting temperature"),
+                                            get_real(ph_, "Reference strain rate")};
       ph_.leave_subsection();
       if (!(jc.T_melt > jc.T_ref))
         throw ParameterError(file_ + ": " + sec +
@@ -473,11 +484,11 @@ public:
       throw std::logic_error(sec + "/Strength = " + strength +
                              " has no builder in io/parameters.cc");
     }
-    m.specific_heat = ph_.get_double("Specific heat");
-    m.taylor_quinney = ph_.get_double("Taylor-Quinney coefficient");
+    m.specific_heat = get_real(ph_, "Specific heat");
+    m.taylor_quinney = get_real(ph_, "Taylor-Quinney coefficient");
     m.temperature_from_energy = ph_.get("Temperature") == "internal_energy";
-    m.initial_temperature = ph_.get_double("Initial temperature");
-    m.failure_density_ratio = ph_.get_double("Failure density ratio");
+    m.initial_temperature = get_real(ph_, "Initial temperature");
+    m.failure_density_ratio = get_real(ph_, "Failure density ratio");
     ph_.leave_subsection();
     return m;
   }
@@ -513,10 +524,10 @@ public:
                            ", but Number of materials = " + std::to_string(n_materials));
     b.velocity = get_doubles(ph_, "Velocity");
     require_length(sec, "Velocity", b.velocity.size(), dim);
-    b.internal_energy = ph_.get_double("Specific internal energy");
-    b.radial_velocity = ph_.get_double("Radial velocity");
-    b.blast_energy = ph_.get_double("Blast energy");
-    b.blast_radius = ph_.get_double("Blast radius");
+    b.internal_energy = get_real(ph_, "Specific internal energy");
+    b.radial_velocity = get_real(ph_, "Radial velocity");
+    b.blast_energy = get_real(ph_, "Blast energy");
+    b.blast_radius = get_real(ph_, "Blast radius");
     if (b.blast_energy > 0) {
       if (!(b.blast_radius > 0))
         throw ParameterError(file_ + ": " + sec + "/Blast radius must be positive with a Blast energy");
@@ -547,7 +558,7 @@ public:
       if (!std::filesystem::is_regular_file(mesh))
         throw ParameterError(file_ + ": " + sec + "/Mesh file: no such file " + mesh.string());
       b.mesh_file = mesh.string();
-      b.mesh_scale = ph_.get_double("Mesh scale");
+      b.mesh_scale = get_real(ph_, "Mesh scale");
       break;
     }
     case problems::BodySpec::Shape::cylinder:
@@ -555,8 +566,8 @@ public:
         throw ParameterError(file_ + ": " + sec + "/Shape = cylinder needs Dimension = 3");
       b.centre = get_doubles(ph_, "Centre");
       require_length(sec, "Centre", b.centre.size(), dim);
-      b.radius = ph_.get_double("Radius");
-      b.length = ph_.get_double("Length");
+      b.radius = get_real(ph_, "Radius");
+      b.length = get_real(ph_, "Length");
       if (!(b.radius > 0) || !(b.length > 0))
         throw ParameterError(file_ + ": " + sec + "/Radius and Length must be positive");
       if (b.meshed) {
@@ -564,7 +575,7 @@ public:
           throw ParameterError(file_ + ": " + sec +
                                "/Elements of a cylinder is one number (axial subdivisions)");
       } else {
-        b.spacing = ph_.get_double("Spacing");
+        b.spacing = get_real(ph_, "Spacing");
         if (!(b.spacing > 0) || b.spacing > b.radius || b.spacing > b.length)
           throw ParameterError(file_ + ": " + sec +
                                "/Spacing of a cylinder of particles must be positive, "
@@ -575,8 +586,8 @@ public:
       if (dim != 2) throw ParameterError(file_ + ": " + sec + "/Shape = disc_rings needs Dimension = 2");
       b.centre = get_doubles(ph_, "Centre");
       require_length(sec, "Centre", b.centre.size(), dim);
-      b.radius = ph_.get_double("Radius");
-      b.spacing = ph_.get_double("Spacing");
+      b.radius = get_real(ph_, "Radius");
+      b.spacing = get_real(ph_, "Spacing");
       if (!(b.radius > 0) || !(b.spacing > 0) || b.spacing > b.radius)
         throw ParameterError(file_ + ": " + sec +
                              "/Radius and Spacing must be positive, with Spacing <= Radius");
@@ -597,7 +608,7 @@ public:
     double norm2 = 0;
     for (double c : w.normal) norm2 += c * c;
     if (!(norm2 > 0)) throw ParameterError(file_ + ": " + sec + "/Normal must not be zero");
-    w.friction = ph_.get_double("Friction coefficient");
+    w.friction = get_real(ph_, "Friction coefficient");
     if (w.friction > 0 && method_ != problems::Method::fem)
       throw ParameterError(file_ + ": " + sec +
                            "/Friction coefficient acts on FE nodes only (Method = fem); particle walls are "
@@ -694,9 +705,9 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
     ph.enter_subsection("Coupling");
     auto& k = sc.coupling;
     k.asph = ph.get("Particle method") == "asph";
-    k.plastic_strain = ph.get_double("Plastic strain limit");
-    k.jacobian_ratio = ph.get_double("Jacobian ratio limit");
-    k.time_step_ratio = ph.get_double("Time step ratio limit");
+    k.plastic_strain = get_real(ph, "Plastic strain limit");
+    k.jacobian_ratio = get_real(ph, "Jacobian ratio limit");
+    k.time_step_ratio = get_real(ph, "Time step ratio limit");
     k.per_element = int(ph.get_integer("Particles per element"));
     k.convert_at_start = ph.get_bool("Convert at start");
     k.sub_cell_interface = ph.get("Interface points") == "sub-cells";
@@ -710,12 +721,12 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   }
 
   ph.enter_subsection("Time");
-  sc.end_time = ph.get_double("End time");
+  sc.end_time = get_real(ph, "End time");
   if (!(sc.end_time > 0)) throw ParameterError(file + ": Time/End time = 0: nothing to run");
-  sc.sph.cfl = ph.get_double("CFL");
+  sc.sph.cfl = get_real(ph, "CFL");
   sc.max_steps = ph.get_integer("Maximum steps");
-  sc.min_dt = ph.get_double("Minimum time step");
-  sc.min_dt_fraction = ph.get_double("Minimum time step fraction");
+  sc.min_dt = get_real(ph, "Minimum time step");
+  sc.min_dt_fraction = get_real(ph, "Minimum time step fraction");
   sc.max_particles = ph.get_integer("Maximum particles");
   ph.leave_subsection();
 
@@ -729,29 +740,29 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   ph.leave_subsection();
 
   ph.enter_subsection("SPH");
-  sc.smoothing_factor = ph.get_double("Smoothing length factor");
-  sc.sph.alpha = ph.get_double("Viscosity alpha");
-  sc.sph.beta = ph.get_double("Viscosity beta");
+  sc.smoothing_factor = get_real(ph, "Smoothing length factor");
+  sc.sph.alpha = get_real(ph, "Viscosity alpha");
+  sc.sph.beta = get_real(ph, "Viscosity beta");
   sc.sph.variable_h = ph.get_bool("Variable smoothing length");
   sc.sph.normalised_continuity = ph.get("Continuity") == "normalised";
   sc.sph.summation_density = ph.get("Density") == "summation";
   sc.sph.g_smoothing_interval = int(ph.get_integer("G smoothing interval"));
   sc.sph.step_from_mean_axis = ph.get("Time step length") == "mean axis";
   sc.sph.ideal_h = ph.get("H update") == "ideal";
-  sc.sph.artificial_stress = ph.get_double("Artificial stress");
-  sc.sph.artificial_stress_n = ph.get_double("Artificial stress exponent");
-  sc.sph.ideal_h_blend = ph.get_double("Ideal H blend");
+  sc.sph.artificial_stress = get_real(ph, "Artificial stress");
+  sc.sph.artificial_stress_n = get_real(ph, "Artificial stress exponent");
+  sc.sph.ideal_h_blend = get_real(ph, "Ideal H blend");
   sc.sph.h_over_dx = sc.smoothing_factor;
-  sc.sph.limits.min_factor = ph.get_double("Minimum smoothing length factor");
-  sc.sph.limits.max_factor = ph.get_double("Maximum smoothing length factor");
-  sc.sph.limits.max_anisotropy = ph.get_double("Maximum anisotropy");
-  sc.sph.neighbour_skin = ph.get_double("Neighbour skin");
+  sc.sph.limits.min_factor = get_real(ph, "Minimum smoothing length factor");
+  sc.sph.limits.max_factor = get_real(ph, "Maximum smoothing length factor");
+  sc.sph.limits.max_anisotropy = get_real(ph, "Maximum anisotropy");
+  sc.sph.neighbour_skin = get_real(ph, "Neighbour skin");
   ph.leave_subsection();
 
   ph.enter_subsection("FEM");
   sc.fem.cfl = sc.sph.cfl;
-  sc.fem.q_linear = ph.get_double("Linear viscosity");
-  sc.fem.q_quadratic = ph.get_double("Quadratic viscosity");
+  sc.fem.q_linear = get_real(ph, "Linear viscosity");
+  sc.fem.q_quadratic = get_real(ph, "Quadratic viscosity");
   ph.leave_subsection();
 
   Reader reader(ph, file, sc.method);
@@ -800,10 +811,37 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
                                           "SPH/H update",
                                           "SPH/Ideal H blend", "SPH/Maximum anisotropy"};
     const std::string method = ph.get("Method");
+    // a material's key its equation of state or strength model does not read: "Material 2/Strength
+    // = none" for its Shear modulus, say
+    const std::map<std::string, std::string> eos_of{{"Mie-Gruneisen", "mie_gruneisen"},
+                                                    {"Tillotson", "tillotson"},
+                                                    {"Ideal gas", "ideal_gas"},
+                                                    {"Stiffened gas", "stiffened_gas"},
+                                                    {"Linear", "linear"}};
+    auto material_user = [&](const std::string& key) -> std::string {
+      const auto parts = dealii::Utilities::split_string_list(key, '/');
+      if (parts.size() < 2) return "";
+      const std::string& name = parts[1];
+      ph.enter_subsection(parts[0]);
+      const std::string eos = ph.get("Equation of state"), strength = ph.get("Strength");
+      // (a modulus or yield stress of 0 says "no strength" too)
+      const bool zero = parts.size() == 2 && to_real(ph.get(name)) == 0;
+      ph.leave_subsection();
+      if (parts.size() > 2 && eos_of.count(name) && eos_of.at(name) != eos)
+        return parts[0] + "/Equation of state = " + eos;
+      if (((parts.size() > 2 && name == "Johnson-Cook") || (name == "Yield stress" && !zero)) &&
+          strength != (name == "Yield stress" ? "elastic_perfectly_plastic" : "johnson_cook"))
+        return parts[0] + "/Strength = " + strength;
+      if (name == "Shear modulus" && !zero && strength == "none")
+        return parts[0] + "/Strength = none";
+      return "";
+    };
     for (const auto& key : keys) {
       const std::string section = key.substr(0, key.find('/'));
       std::string who;
-      if (section == "Coupling" && sc.method != problems::Method::hybrid)
+      if (section.rfind("Material ", 0) == 0)
+        who = material_user(key);
+      else if (section == "Coupling" && sc.method != problems::Method::hybrid)
         who = "Method = " + method;
       else if (section == "FEM" && sc.method != problems::Method::fem &&
                sc.method != problems::Method::hybrid)

@@ -95,6 +95,37 @@ if [ -s "$work/eos_failure.err" ] && diff <(grep "run stopped" "$work/eos_failur
 else
   echo "FAIL failure_checkpoint_reproduces_the_failure"; fail=1
 fi
+# the stopped run's checkpoint is never older than the last periodic one (it was the state held
+# every 100 steps: step 200 here, where a checkpoint of step 245 had been written)
+crash=(-q --set "Output/Write frames=false" --set "Body 1/Elements=6, 20" --set "Body 1/Velocity=0, -3000"
+       --set "Output/Checkpoint interval=7")
+check fe_crash 3 "step 248, .*element 20 .*inverted" "$impact" run "$src/problems/taylor_plate/fem.prm" \
+  "${crash[@]}" --output "$work/fe_crash"
+check fe_crash_again 3 "step 248, .*element 20 .*inverted" "$impact" run \
+  "$src/problems/taylor_plate/fem.prm" "${crash[@]}" --output "$work/fe_crash_again" \
+  --restart "$work/fe_crash/checkpoint.h5"
+if [ -e "$work/fe_crash_again/parameters_restart_245.prm" ]; then
+  echo "ok   stopped_checkpoint_is_the_newest"; passed=$((passed + 1))
+else
+  echo "FAIL stopped_checkpoint_is_the_newest"; ls "$work/fe_crash_again"; fail=1
+fi
+# numbers the patterns take are read as they are (a subnormal used to stop the reader with
+# deal.II's banner, naming no file or key); a zero wall normal is still refused by name
+check subnormal_value 0 "Maximum steps = 2" "$impact" run "$scene" "${small[@]}" \
+  --output "$work/subnormal" --set "Material 1/Yield stress=1e-310" --set "Time/Maximum steps=2"
+check subnormal_normal 2 "Wall 1/Normal must not be zero" "$impact" run "$scene" "${small[@]}" \
+  --set "Wall 1/Normal=0, 1e-320"
+# a scene with no wave speed anywhere has no stable step (it used to take one step to the end)
+check infinite_step 3 "the stable time step is infinite" "$impact" run \
+  "$src/problems/taylor_plate/fem.prm" -q --output "$work/infinite_step" \
+  --set "Output/Write frames=false" --set "Material 1/Strength=none" \
+  --set "Material 1/Equation of state=ideal_gas"
+check mie_gruneisen_c0 2 "Material 1/Mie-Gruneisen/c0" "$impact" run "$scene" "${small[@]}" \
+  --set "Material 1/Mie-Gruneisen/c0=0"
+# keys the material's own models do not read are said
+check unused_material_key 0 "note: .*Material 1/Yield stress is set, but Material 1/Strength = none" \
+  "$impact" run "$scene" "${small[@]}" --output "$work/unused_material_key" \
+  --set "Material 1/Strength=none" --set "Time/Maximum steps=2"
 check unused_key 0 "note: .*Coupling/Plastic strain limit is set, but Method = fem does not use it" \
   "$impact" run "$src/problems/taylor_plate/fem.prm" -q --output "$work/unused_key" \
   --set "Time/Maximum steps=2" --set "Output/Write frames=false" \
