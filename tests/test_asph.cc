@@ -308,28 +308,24 @@ TEST(AsphConservation, MomentumToRoundOffInACollision) {
   EXPECT_GT(ratio, 1.2);
 }
 
+/// A 2D ASPH scene with h = 1.2 dx whose H follows the ideal-H update alone (blend 0.5), with no
+/// viscosity and no G smoothing: for lattices at rest.
+static problems::Scene asph_2d_ideal_h() {
+  problems::Scene sc = asph_2d_unsmoothed(0);
+  sc.sph.ideal_h = true;
+  sc.sph.ideal_h_blend = 0.5;
+  return sc;
+}
+
 TEST(AsphIdealH, FindsTheSpacingOfAnAnisotropicLattice) {
   // A lattice with spacing 0.7 dx along x and dx along y, at rest, starting from an isotropic H:
   // the ideal-H update alone (no flow, no G smoothing) must find H ~ 1.2 diag(0.7 dx, dx).
-  problems::Scene sc;
-  sc.dim = 2;
-  sc.smoothing_factor = 1.2;
-  sc.sph.asph = true;
-  sc.sph.ideal_h = true;
-  sc.sph.ideal_h_blend = 0.5;
-  sc.sph.g_smoothing_interval = 0;
-  materials::Material m;
-  m.density = 1000;
-  m.eos = std::make_shared<materials::LinearEos>(1000, 0.0);
-  m.strength = std::make_shared<materials::NoStrength>();
-  sc.materials = {m};
+  problems::Scene sc = asph_2d_ideal_h();
   const double dx = 1e-3;
-  problems::BodySpec b;
-  b.lower_corner = {-14 * dx, -10 * dx};
-  b.size = {0.7 * 40 * dx, 20 * dx};
-  b.counts = {40, 20};
-  b.velocity = {0, 0};
-  sc.bodies = {b};
+  set_linear_lattice(sc, 0.0, 20, dx, -10 * dx);
+  sc.bodies[0].lower_corner = {-14 * dx, -10 * dx};
+  sc.bodies[0].size = {0.7 * 40 * dx, 20 * dx};
+  sc.bodies[0].counts = {40, 20};
   auto particles = problems::build_particles<2>(sc);
   for (auto& h : particles.h) h = 1.2 * std::sqrt(0.7) * dx; // isotropic, of the right area
   sph::ParticleSystem<2> sys(sc.materials, sc.sph, {}, particles);
@@ -353,13 +349,7 @@ TEST(AsphIdealH, CountsTheWallGhostsAsNeighbours) {
   // the wall's mirrored rows, so that the rows next to the wall keep their round H. (Without the
   // ghosts the first row's second moment lacks the rows below it, and H stretches towards the
   // wall.)
-  problems::Scene sc;
-  sc.dim = 2;
-  sc.smoothing_factor = 1.2;
-  sc.sph.asph = true;
-  sc.sph.ideal_h = true;
-  sc.sph.ideal_h_blend = 0.5;
-  sc.sph.g_smoothing_interval = 0;
+  problems::Scene sc = asph_2d_ideal_h();
   const double dx = 1e-3;
   set_linear_lattice(sc, 0.0, 20, dx, 0.0);
   sc.bodies[0].lower_corner = {-10 * dx, 0};
