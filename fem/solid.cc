@@ -263,8 +263,9 @@ void Solid<dim>::compute_forces(double dt) {
     std::array<std::array<Vec<dim>, nodes_per_cell>, qpoints_per_cell> grad;
     std::array<MatD, qpoints_per_cell> L;
     std::array<double, qpoints_per_cell> dV, dV_mid;
-    double volume = 0, div = 0, volume_mid = 0, det_lo = std::numeric_limits<double>::infinity(),
-           det_hi = 0;
+    // det_lo over both meshes (the inversion test), the ratio's over the end-of-step one alone
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    double volume = 0, div = 0, volume_mid = 0, det_lo = inf, det_lo_end = inf, det_hi = 0;
     for (int q = 0; q < qpoints_per_cell; ++q) {
       MatD J = MatD::Zero(), J_mid = MatD::Zero();
       for (int a = 0; a < nodes_per_cell; ++a) {
@@ -273,6 +274,7 @@ void Solid<dim>::compute_forces(double dt) {
       }
       const double det = J.determinant(), det_mid = J_mid.determinant();
       det_lo = std::min({det_lo, det, det_mid});
+      det_lo_end = std::min(det_lo_end, det);
       det_hi = std::max(det_hi, det);
       const MatD inv_t = J.inverse().transpose(), inv_t_mid = J_mid.inverse().transpose();
       L[q] = MatD::Zero();
@@ -355,7 +357,7 @@ void Solid<dim>::compute_forces(double dt) {
     volume_[c] = volume;
     rho_[c] = rho;
     q_[c] = q_visc;
-    jac_ratio_[c] = det_lo / det_hi;
+    jac_ratio_[c] = det_lo_end / det_hi;
     const double c_l = std::sqrt(c_[c] * c_[c] + 4.0 * G / (3.0 * rho));
     const double qv =
         div < 0 ? opt_.q_linear * c_[c] + opt_.q_quadratic * opt_.q_quadratic * l * (-div) : 0.0;

@@ -82,6 +82,21 @@ TEST(FemSolid, PatchTestUniformStrainRateGivesUniformStress) {
   EXPECT_LT(interior, 1e-8 * boundary);
 }
 
+TEST(FemSolid, AnUndistortedElementKeepsAJacobianRatioOfOneAsItExpands) {
+  // a 2 x 2 mesh of rectangles in uniform expansion v = a x, one step with dt a = 0.02: every
+  // element stays a rectangle, so its Jacobian ratio (smallest over largest Gauss-point
+  // determinant of the end-of-step mesh) is 1 (it mixed in the mid-step mesh's, 1 - dt a / 2 less)
+  fem::Solid<2> solid({elastic(7850, 4000, 80e9)}, {}, {});
+  strip<2>(solid, 2e-3, 1e-3, 2, 2, fem::Vec<2>::Zero());
+  solid.initialise();
+  std::vector<fem::Vec<2>> v(solid.n_nodes());
+  for (std::size_t k = 0; k < v.size(); ++k)
+    v[k] = 100.0 * solid.positions()[k];
+  solid.move_nodes(v, 2e-4);
+  for (std::size_t c = 0; c < solid.n_cells(); ++c)
+    EXPECT_NEAR(solid.jacobian_ratio(c), 1.0, 1e-12) << "element " << c;
+}
+
 TEST(FemSolid, RigidRotationOfAPrestressedElementKeepsItsStressInvariants) {
   fem::Solid<2> solid({elastic(7850, 4000, 80e9)}, {}, {});
   dealii::GridGenerator::hyper_rectangle(solid.triangulation(), dealii::Point<2>(-0.5, -0.5),
