@@ -829,12 +829,11 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
       ph.leave_subsection();
       if (parts.size() > 2 && eos_of.count(name) && eos_of.at(name) != eos)
         return parts[0] + "/Equation of state = " + eos;
-      if (((parts.size() > 2 && name == "Johnson-Cook") || (name == "Yield stress" && !zero)) &&
-          strength != (name == "Yield stress" ? "elastic_perfectly_plastic" : "johnson_cook"))
-        return parts[0] + "/Strength = " + strength;
-      if (name == "Shear modulus" && !zero && strength == "none")
-        return parts[0] + "/Strength = none";
-      return "";
+      const bool unread =
+          (parts.size() > 2 && name == "Johnson-Cook" && strength != "johnson_cook") ||
+          (name == "Yield stress" && !zero && strength != "elastic_perfectly_plastic") ||
+          (name == "Shear modulus" && !zero && strength == "none");
+      return unread ? parts[0] + "/Strength = " + strength : "";
     };
     for (const auto& key : keys) {
       const std::string section = key.substr(0, key.find('/'));
