@@ -2,7 +2,7 @@
  * @file io/checkpoint.h
  * @brief HDF5 checkpoints of a particle run: the full state a step depends on (particles, rates,
  *        neighbour lists, ghost set, counters), the time and the step, so that a restart continues
- *        bitwise. Written atomically (temporary name, then rename).
+ *        bitwise. Written atomically (temporary name, fsync, then rename).
  *
  * Layout: attributes `format` ("impact-checkpoint-2"), `scene`, `method`, `dim`, `time_s`, `step`;
  * groups `particles/`, `rates/`, `lists/` of plain datasets (n x components, row-major).

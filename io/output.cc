@@ -20,6 +20,7 @@
 #include <vtkXMLPolyDataWriter.h>
 #include <vtkXMLUtilities.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +28,9 @@
 #include <regex>
 #include <sstream>
 #include <stdexcept>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace io {
 
@@ -47,14 +51,33 @@ void write_atomically(const std::string& path, const std::string& content) {
   commit_file(tmp, path);
 }
 
+namespace {
+
+/// fsync the file or directory `path`; false (errno set) if it cannot be opened or flushed.
+bool flush_to_disk(const std::string& path, int flags) {
+  const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool flushed = ::fsync(fd) == 0;
+  const int saved = errno;
+  ::close(fd);
+  errno = saved;
+  return flushed;
+}
+
+} // namespace
+
 void commit_file(const std::string& tmp, const std::string& path) {
   std::error_code ec;
-  fs::rename(tmp, path, ec);
+  if (!flush_to_disk(tmp, O_RDONLY)) ec = std::error_code(errno, std::generic_category());
+  if (!ec) fs::rename(tmp, path, ec);
   if (ec) {
     std::error_code ignored;
     fs::remove(tmp, ignored);
     throw OutputError("cannot write " + path + " (" + ec.message() + ")");
   }
+  // the rename itself: best effort (some file systems refuse to fsync a directory)
+  const fs::path folder = fs::path(path).parent_path();
+  flush_to_disk(folder.empty() ? std::string(".") : folder.string(), O_RDONLY | O_DIRECTORY);
 }
 
 void make_run_directory(const std::string& dir) {

@@ -22,8 +22,10 @@ public:
   using std::runtime_error::runtime_error;
 };
 
-/// Rename the finished temporary file `tmp` to `path`; if that fails, remove `tmp` and throw
-/// OutputError naming `path` and why.
+/// Flush the finished temporary file `tmp` to the disk (fsync), rename it to `path`, and flush the
+/// directory's entry, so that `path` holds the old file or the whole new one even after a power
+/// loss; if the flush or the rename fails, remove `tmp` and throw OutputError naming `path` and
+/// why.
 void commit_file(const std::string& tmp, const std::string& path);
 
 /// Write `content` to `path` through a temporary file and a rename, so no reader sees half a file.
