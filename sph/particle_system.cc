@@ -353,31 +353,47 @@ void ParticleSystem<dim>::set_interface(const Particles<dim>& points) {
 template <int dim>
 void ParticleSystem<dim>::make_ghosts(bool rebuild, double reach) {
   p_.resize(p_.n_real);
+  auto near = [&](std::size_t i, std::size_t w) {
+    const double d = (p_.x[i] - walls_[w].point).dot(walls_[w].normal);
+    return d >= 0.0 && d < reach;
+  };
   if (rebuild) {
     ghost_source_.clear();
     for (std::size_t w = 0; w < walls_.size(); ++w)
+      for (std::size_t i = 0; i < p_.n_real; ++i)
+        if (near(i, w)) ghost_source_.push_back({int(i), int(w)});
+    // corner ghosts: a particle within reach of two or more walls is also mirrored across each
+    // set of them in turn (its image in the corner), coded as minus the set's bit mask
+    if (walls_.size() > 1)
       for (std::size_t i = 0; i < p_.n_real; ++i) {
-        const double d = (p_.x[i] - walls_[w].point).dot(walls_[w].normal);
-        if (d >= 0.0 && d < reach) ghost_source_.push_back({int(i), int(w)});
+        unsigned all = 0;
+        for (std::size_t w = 0; w < walls_.size(); ++w)
+          if (near(i, w)) all |= 1u << w;
+        for (unsigned set = all; set != 0; set = (set - 1) & all)
+          if (set & (set - 1)) ghost_source_.push_back({int(i), -int(set)});
       }
   }
   p_.resize(p_.n_real + ghost_source_.size());
   for (std::size_t k = 0; k < ghost_source_.size(); ++k) {
-    const auto [i, w] = ghost_source_[k];
-    const auto& wall = walls_[w];
-    // reflection across the wall plane: x' = x - 2 ((x - x0).n) n, v' = P v, s' = P s P
-    Mat3 P = Mat3::Identity();
-    P.template topLeftCorner<dim, dim>() -= 2.0 * wall.normal * wall.normal.transpose();
+    const auto [i, code] = ghost_source_[k];
+    const unsigned set = code >= 0 ? 1u << code : unsigned(-code);
+    // reflection across each wall plane of the set: x' = x - 2 ((x - x0).n) n, v' = P v,
+    // s' = P s P^T, H' = P H P^T (P the product of the reflections)
     const std::size_t g = p_.n_real + k;
-    p_.copy(i, g);
-    const double d = (p_.x[i] - wall.point).dot(wall.normal);
-    p_.x[g] = p_.x[i] - 2.0 * d * wall.normal;
-    p_.v[g] = P.template topLeftCorner<dim, dim>() * p_.v[i];
-    p_.s[g] = P * p_.s[i] * P;
-    if (opt_.asph) {
-      const MatD<dim> Pd = P.template topLeftCorner<dim, dim>();
-      p_.H[g] = Pd * p_.H[i] * Pd;
+    p_.copy(std::size_t(i), g);
+    Mat3 P = Mat3::Identity();
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      if (!(set & (1u << w))) continue;
+      const auto& wall = walls_[w];
+      Mat3 R = Mat3::Identity();
+      R.template topLeftCorner<dim, dim>() -= 2.0 * wall.normal * wall.normal.transpose();
+      p_.x[g] -= 2.0 * (p_.x[g] - wall.point).dot(wall.normal) * wall.normal;
+      P = R * P;
     }
+    const MatD<dim> Pd = P.template topLeftCorner<dim, dim>();
+    p_.v[g] = Pd * p_.v[std::size_t(i)];
+    p_.s[g] = P * p_.s[std::size_t(i)] * P.transpose();
+    if (opt_.asph) p_.H[g] = Pd * p_.H[std::size_t(i)] * Pd.transpose();
   }
   // the interface points stand behind the ghosts
   const std::size_t first = p_.size();
@@ -1017,6 +1033,13 @@ void ParticleSystem<dim>::restore(const Snapshot<dim>& s, bool any_count) {
   x_at_build_ = s.x_at_build;
   list_radius_ = s.list_radius;
   search_radius_ = s.search_radius;
+  for (const auto& [i, code] : s.ghost_source) {
+    const long nw = long(walls_.size()), set = -long(code);
+    if (i < 0 || std::size_t(i) >= s.particles.n_real || code >= nw ||
+        (code < 0 && (set >= (1l << nw) || (set & (set - 1)) == 0)))
+      throw std::invalid_argument("restart: a wall ghost of particle " + std::to_string(i) +
+                                  " mirrors across a wall the scene does not have");
+  }
   ghost_source_ = s.ghost_source;
   iface_x_at_build_ = s.interface_x_at_build;
   search_.set_lists(s.lists);

@@ -203,7 +203,8 @@ private:
   /// The first of particle i's quantities that is non-finite (or a non-positive density or
   /// smoothing length), or nullptr.
   const char* bad_quantity(std::size_t i) const;
-  /// Ghosts mirror the real particles within `reach` of a wall; the set is chosen on a rebuild
+  /// Ghosts mirror the real particles within `reach` of a wall (and, within reach of two or three
+  /// walls, across each set of them in turn: the corner's images); the set is chosen on a rebuild
   /// and refreshed from its sources otherwise.
   void make_ghosts(bool rebuild, double reach);
   /// True while no pair can have come within the kernel support without being in the lists.
@@ -256,7 +257,8 @@ private:
   Rates<dim> r_;
   NeighbourSearch<dim> search_;
   std::size_t pair_interactions_ = 0;
-  std::vector<std::array<int, 2>> ghost_source_; ///< (real particle, wall) of each ghost
+  /// (real particle, wall) of each ghost; a corner ghost's wall is minus its walls' bit mask
+  std::vector<std::array<int, 2>> ghost_source_;
   Particles<dim> iface_;                       ///< interface points, behind the ghosts in p_
   /// each interface point's shortest and longest axis: h, h, or H's extreme eigenvalues
   std::vector<std::array<double, 2>> iface_axes_;

@@ -2,7 +2,7 @@ include(GoogleTest)
 
 # unit tests of the particle engine and materials: no deal.II
 add_executable(unit_tests test_materials.cc test_kernel.cc test_neighbours.cc test_conservation.cc
-                          test_asph.cc test_add_particles.cc)
+                          test_asph.cc test_add_particles.cc test_walls.cc)
 target_link_libraries(unit_tests PRIVATE problems sph materials GTest::gtest_main)
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
