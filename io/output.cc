@@ -53,22 +53,23 @@ void write_atomically(const std::string& path, const std::string& content) {
 
 namespace {
 
-/// fsync the file or directory `path`; false (errno set) if it cannot be opened or flushed.
-bool flush_to_disk(const std::string& path, int flags) {
+/// fsync the file or directory `path`: 0, or the errno of a flush that lost data (EIO, ENOSPC,
+/// EDQUOT). A file that cannot be opened again, or a file system that does not flush (EINVAL,
+/// ENOSYS, EROFS), is not an error: the rename still makes the write atomic.
+int flush_to_disk(const std::string& path, int flags) {
   const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
-  if (fd < 0) return false;
-  const bool flushed = ::fsync(fd) == 0;
-  const int saved = errno;
+  if (fd < 0) return 0;
+  const int error = ::fsync(fd) == 0 ? 0 : errno;
   ::close(fd);
-  errno = saved;
-  return flushed;
+  return error == EIO || error == ENOSPC || error == EDQUOT ? error : 0;
 }
 
 } // namespace
 
 void commit_file(const std::string& tmp, const std::string& path) {
   std::error_code ec;
-  if (!flush_to_disk(tmp, O_RDONLY)) ec = std::error_code(errno, std::generic_category());
+  if (const int error = flush_to_disk(tmp, O_RDONLY))
+    ec = std::error_code(error, std::generic_category());
   if (!ec) fs::rename(tmp, path, ec);
   if (ec) {
     std::error_code ignored;
