@@ -152,6 +152,7 @@ void HybridSimulation<dim>::fill_summary(long steps, double t, double wall_s, do
   s.particles = particles_->n_real();
   s.pair_interactions_per_s = wall_s > 0 ? pairs / wall_s : 0.0;
   s.list_builds = particles_->list_builds();
+  s.wall_reflections = particles_->wall_reflections();
   s.elements = solid_->n_cells();
   s.nodes = solid_->n_nodes();
   s.element_updates_per_s = wall_s > 0 ? element_updates / wall_s : 0.0;

@@ -52,6 +52,7 @@ void Simulation<dim>::fill_summary(long steps, double t, double wall_s, double p
   summary_.particles = system_->n_real();
   summary_.pair_interactions_per_s = wall_s > 0 ? pairs / wall_s : 0.0;
   summary_.list_builds = system_->list_builds();
+  summary_.wall_reflections = system_->wall_reflections();
   fill_conservation(summary_, initial_, now);
   summary_.observables = problems::measure<dim>(scene_, system_->particles());
 }

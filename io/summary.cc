@@ -26,7 +26,10 @@ std::string to_json(const RunSummary& s) {
               {"threads", s.threads},
               {"particles", s.particles},
               {"pair_interactions_per_s", s.pair_interactions_per_s}};
-  if (s.particles > 0) j["run"]["neighbour_list_builds"] = s.list_builds;
+  if (s.particles > 0) {
+    j["run"]["neighbour_list_builds"] = s.list_builds;
+    j["run"]["wall_reflections"] = s.wall_reflections;
+  }
   nlohmann::ordered_json limits = nlohmann::ordered_json::object();
   for (const auto& [reason, n] : s.step_limits.by_reason)
     limits[reason] = n;

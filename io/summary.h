@@ -30,6 +30,7 @@ struct RunSummary {
   std::size_t particles = 0;
   double pair_interactions_per_s = 0;
   long list_builds = 0; ///< particle scenes: neighbour-list builds (Verlet lists kept between)
+  long wall_reflections = 0;           ///< particle scenes: particles put back in front of a wall
   std::size_t elements = 0, nodes = 0; ///< FE scenes
   double element_updates_per_s = 0;
   double mass_rel = 0, momentum_rel = 0, energy_rel = 0;

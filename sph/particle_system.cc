@@ -362,15 +362,26 @@ void ParticleSystem<dim>::make_ghosts(bool rebuild, double reach) {
     for (std::size_t w = 0; w < walls_.size(); ++w)
       for (std::size_t i = 0; i < p_.n_real; ++i)
         if (near(i, w)) ghost_source_.push_back({int(i), int(w)});
-    // corner ghosts: a particle within reach of two or more walls is also mirrored across each
-    // set of them in turn (its image in the corner), coded as minus the set's bit mask
+    // corner ghosts: a particle within reach of two or three walls at right angles to each other
+    // is also mirrored across each set of them in turn (its image in the corner), coded as minus
+    // the set's bit mask. (Walls at another angle need more images than these, and some of these
+    // would fall inside the material: their corners get the walls' own ghosts alone.)
+    std::vector<unsigned> square(walls_.size(), 0); // the walls at right angles to wall w
+    for (std::size_t a = 0; a < walls_.size(); ++a)
+      for (std::size_t b = 0; b < walls_.size(); ++b)
+        if (std::abs(walls_[a].normal.dot(walls_[b].normal)) < 1e-12) square[a] |= 1u << b;
+    auto square_set = [&](unsigned set) {
+      for (std::size_t w = 0; w < walls_.size(); ++w)
+        if ((set & (1u << w)) && (set & ~(1u << w) & ~square[w])) return false;
+      return true;
+    };
     if (walls_.size() > 1)
       for (std::size_t i = 0; i < p_.n_real; ++i) {
         unsigned all = 0;
         for (std::size_t w = 0; w < walls_.size(); ++w)
           if (near(i, w)) all |= 1u << w;
         for (unsigned set = all; set != 0; set = (set - 1) & all)
-          if (set & (set - 1)) ghost_source_.push_back({int(i), -int(set)});
+          if ((set & (set - 1)) && square_set(set)) ghost_source_.push_back({int(i), -int(set)});
       }
   }
   p_.resize(p_.n_real + ghost_source_.size());
@@ -806,6 +817,30 @@ void ParticleSystem<dim>::advance(double dt) {
 }
 
 template <int dim>
+void ParticleSystem<dim>::reflect_at_walls(std::size_t i) {
+  bool reflected = false;
+  // again until no wall is behind it (one pass when the walls are at right angles; a corner of
+  // walls at another angle can send it behind a wall it had passed; a few passes at most)
+  for (int pass = 0; pass < 8; ++pass) {
+    bool behind = false;
+    for (const auto& wall : walls_) {
+      const double d = (p_.x[i] - wall.point).dot(wall.normal);
+      if (d >= 0) continue;
+      behind = true;
+      p_.x[i] -= 2.0 * d * wall.normal;
+      const double vn = p_.v[i].dot(wall.normal);
+      if (vn < 0) p_.v[i] -= 2.0 * vn * wall.normal;
+    }
+    if (!behind) break;
+    reflected = true;
+  }
+  if (!reflected) return;
+  v_half_[i] = p_.v[i];
+#pragma omp atomic
+  ++wall_reflections_;
+}
+
+template <int dim>
 void ParticleSystem<dim>::begin_step(double dt) {
   const std::size_t n = p_.n_real;
   p_.resize(n); // drop the ghosts: they are rebuilt from the new state
@@ -846,6 +881,7 @@ void ParticleSystem<dim>::begin_step(double dt) {
     h_half_[i] = p_.h[i];
     s_half_[i] = p_.s[i];
     p_.x[i] += dt * p_.v[i];
+    reflect_at_walls(i);
     half_kick(i);
     floor_asph_density(i);
     return_to_yield(i, false);
@@ -1026,13 +1062,6 @@ void ParticleSystem<dim>::restore(const Snapshot<dim>& s, bool any_count) {
            " kg of material " + std::to_string(p_.material[i] + 1) +
            " in the scene: the checkpoint's bodies are not the scene's");
   }
-  p_ = s.particles;
-  r_ = s.rates;
-  set_h_range(0);
-  steps_ = s.steps;
-  x_at_build_ = s.x_at_build;
-  list_radius_ = s.list_radius;
-  search_radius_ = s.search_radius;
   for (const auto& [i, code] : s.ghost_source) {
     const long nw = long(walls_.size()), set = -long(code);
     if (i < 0 || std::size_t(i) >= s.particles.n_real || code >= nw ||
@@ -1040,6 +1069,13 @@ void ParticleSystem<dim>::restore(const Snapshot<dim>& s, bool any_count) {
       throw std::invalid_argument("restart: a wall ghost of particle " + std::to_string(i) +
                                   " mirrors across a wall the scene does not have");
   }
+  p_ = s.particles;
+  r_ = s.rates;
+  set_h_range(0);
+  steps_ = s.steps;
+  x_at_build_ = s.x_at_build;
+  list_radius_ = s.list_radius;
+  search_radius_ = s.search_radius;
   ghost_source_ = s.ghost_source;
   iface_x_at_build_ = s.interface_x_at_build;
   search_.set_lists(s.lists);

@@ -196,6 +196,9 @@ public:
   /// Neighbour-list builds since the start (or the restart) of this run (Verlet lists are kept
   /// between builds).
   long list_builds() const { return list_builds_; }
+  /// Particles put back in front of a wall they had drifted behind, since the start (or the
+  /// restart) of this run (see reflect_at_walls).
+  long wall_reflections() const { return wall_reflections_; }
   const StageTimes& stage_times() const { return times_; }
 
 private:
@@ -207,6 +210,10 @@ private:
   /// walls, across each set of them in turn: the corner's images); the set is chosen on a rebuild
   /// and refreshed from its sources otherwise.
   void make_ghosts(bool rebuild, double reach);
+  /// A rigid wall is not crossed: real particle i, drifted behind a wall (its ghosts let it
+  /// through when it moves faster than they push), is put back at its mirror image and its
+  /// half-step velocity into the wall reversed (an elastic bounce; its stress and H are kept).
+  void reflect_at_walls(std::size_t i);
   /// True while no pair can have come within the kernel support without being in the lists.
   bool lists_valid() const;
   void compute_rates();
@@ -305,6 +312,7 @@ private:
   std::vector<double> pair_fn_; ///< the artificial stress's factor (W / W(dx))^n
   long steps_ = 0;
   long list_builds_ = 0;
+  long wall_reflections_ = 0;
   bool smooth_due_ = false;           ///< ASPH: this step smooths the G field
   std::vector<MatD<dim>> g_smoothed_; ///< ASPH: the smoothed G, summed in the pair loop
   StageTimes times_;
