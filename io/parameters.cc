@@ -769,6 +769,25 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   for (int k = 1; k <= n.materials; ++k) sc.materials.push_back(reader.material(k));
   for (int k = 1; k <= n.bodies; ++k) sc.bodies.push_back(reader.body(k, sc.dim, n.materials));
   for (int k = 1; k <= n.walls; ++k) sc.walls.push_back(reader.wall(k, sc.dim));
+  if (sc.method != problems::Method::fem) // particle walls: corner images at right angles only
+    for (std::size_t a = 0; a < sc.walls.size(); ++a)
+      for (std::size_t b = a + 1; b < sc.walls.size(); ++b) {
+        double na = 0, nb = 0, ab = 0;
+        for (int d = 0; d < sc.dim; ++d) {
+          const double x = sc.walls[a].normal[std::size_t(d)],
+                       y = sc.walls[b].normal[std::size_t(d)];
+          na += x * x, nb += y * y, ab += x * y;
+        }
+        const double cosine = ab / std::sqrt(na * nb);
+        if (std::abs(cosine) > 1e-12 && std::abs(cosine) < 1 - 1e-12) {
+          std::ostringstream note;
+          note << file << ": Wall " << a + 1 << " and Wall " << b + 1 << " meet at "
+               << std::acos(-cosine) * 180 / M_PI
+               << " degrees: particles near where they meet get each wall's ghosts but no corner "
+                  "images (walls at right angles get them)";
+          sc.notes.push_back(note.str());
+        }
+      }
   double particles = 0;
   for (const auto& b : sc.bodies) {
     double count = 1;

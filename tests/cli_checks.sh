@@ -126,6 +126,10 @@ check mie_gruneisen_c0 2 "Material 1/Mie-Gruneisen/c0" "$impact" run "$scene" "$
 check unused_material_key 0 "note: .*Material 1/Yield stress is set, but Material 1/Strength = none" \
   "$impact" run "$scene" "${small[@]}" --output "$work/unused_material_key" \
   --set "Material 1/Strength=none" --set "Time/Maximum steps=2"
+check oblique_walls 0 "note: .*Wall 1 and Wall 2 meet at 135 degrees: particles near where they meet" \
+  "$impact" run "$scene" -q --output "$work/oblique_walls" --set "Time/Maximum steps=2" \
+  --set "Output/Write frames=false" --set "Number of walls=2" --set "Wall 2/Point=-1, 0" \
+  --set "Wall 2/Normal=1, 1"
 check unused_key 0 "note: .*Coupling/Plastic strain limit is set, but Method = fem does not use it" \
   "$impact" run "$src/problems/taylor_plate/fem.prm" -q --output "$work/unused_key" \
   --set "Time/Maximum steps=2" --set "Output/Write frames=false" \
