@@ -30,27 +30,19 @@ sph::MatD<dim> tilt() {
   }
 }
 
-/// A lattice n^dim filling the corner y_k >= 0 of the walls y_k = 0 (y = Q^T x the walls' frame,
-/// Q = tilt() or I; each wall a mirror), its spacing dx, 0.8 dx (, 0.9 dx) along the walls'
-/// axes, at rest, at 1.1 x the reference density of a linear EOS (p = 1e8 Pa) and with a deviatoric
-/// stress diag(2, -1 (, -1)) x 1e7 Pa in the walls' frame; ASPH's H = 1.2 x the spacing along
-/// each axis. Each particle's mirror images are its lattice's neighbours, so every particle at
-/// least 4 spacings from the free faces is in balance: their largest acceleration over
-/// p / (rho dx). `walls` of the dim planes are present (the first ones).
+/// One n^dim lattice of spacings `spacing` with its lower corner at the origin, at rest, of a
+/// linear-EOS solid (1000 kg/m^3, sound speed 1000 m/s) that stays elastic (G 1e10 Pa, yield
+/// 1e12 Pa); h = 1.2 x the spacing, no G smoothing; no walls.
 template <int dim>
-double corner_imbalance(bool asph, int walls, bool tilted) {
-  const double dx = 1e-3, c0 = 1000, rho0 = 1000;
-  const int n = 12;
-  const sph::Vec<dim> spacing = sph::Vec<3>(dx, 0.8 * dx, 0.9 * dx).head<dim>();
-  const sph::MatD<dim> Q = tilted ? tilt<dim>() : sph::MatD<dim>::Identity();
+problems::Scene lattice_scene(bool asph, int n, const sph::Vec<dim>& spacing) {
   problems::Scene sc;
   sc.dim = dim;
   sc.smoothing_factor = 1.2;
   sc.sph.asph = asph;
   sc.sph.g_smoothing_interval = 0;
   materials::Material m;
-  m.density = rho0;
-  m.eos = std::make_shared<materials::LinearEos>(rho0, c0);
+  m.density = 1000;
+  m.eos = std::make_shared<materials::LinearEos>(1000, 1000);
   m.strength = std::make_shared<materials::ElasticPerfectlyPlastic>(1e10, 1e12);
   sc.materials = {m};
   problems::BodySpec b;
@@ -61,6 +53,23 @@ double corner_imbalance(bool asph, int walls, bool tilted) {
   b.counts.assign(dim, n);
   b.velocity.assign(dim, 0.0);
   sc.bodies = {b};
+  return sc;
+}
+
+/// A lattice n^dim filling the corner y_k >= 0 of the walls y_k = 0 (y = Q^T x the walls' frame,
+/// Q = tilt() or I; each wall a mirror), its spacing dx, 0.8 dx (, 0.9 dx) along the walls'
+/// axes, at rest, at 1.1 x the reference density of a linear EOS (p = 1e8 Pa) and with a deviatoric
+/// stress diag(2, -1 (, -1)) x 1e7 Pa in the walls' frame; ASPH's H = 1.2 x the spacing along
+/// each axis. Each particle's mirror images are its lattice's neighbours, so every particle at
+/// least 4 spacings from the free faces is in balance: their largest acceleration over
+/// p / (rho dx). `walls` of the dim planes are present (the first ones).
+template <int dim>
+double corner_imbalance(bool asph, int walls, bool tilted) {
+  const double dx = 1e-3, c0 = 1000, rho0 = 1000; // as lattice_scene's
+  const int n = 12;
+  const sph::Vec<dim> spacing = sph::Vec<3>(dx, 0.8 * dx, 0.9 * dx).head<dim>();
+  const sph::MatD<dim> Q = tilted ? tilt<dim>() : sph::MatD<dim>::Identity();
+  problems::Scene sc = lattice_scene<dim>(asph, n, spacing);
   for (int k = 0; k < walls; ++k) {
     problems::WallSpec w;
     w.point.assign(dim, 0.0);
@@ -127,22 +136,7 @@ std::size_t check_ghost_images(bool asph) {
   const double dx = 1e-3;
   const int n = 6;
   const sph::MatD<dim> Q = tilt<dim>();
-  problems::Scene sc;
-  sc.dim = dim;
-  sc.smoothing_factor = 1.2;
-  sc.sph.asph = asph;
-  sc.sph.g_smoothing_interval = 0;
-  materials::Material m;
-  m.density = 1000;
-  m.eos = std::make_shared<materials::LinearEos>(1000, 1000);
-  m.strength = std::make_shared<materials::ElasticPerfectlyPlastic>(1e10, 1e12);
-  sc.materials = {m};
-  problems::BodySpec b;
-  b.lower_corner.assign(dim, 0.0);
-  b.size.assign(dim, n * dx);
-  b.counts.assign(dim, n);
-  b.velocity.assign(dim, 0.0);
-  sc.bodies = {b};
+  const problems::Scene sc = lattice_scene<dim>(asph, n, sph::Vec<dim>::Constant(dx));
   auto particles = problems::build_particles<dim>(sc);
   std::vector<sph::Wall<dim>> walls(dim);
   for (int k = 0; k < dim; ++k)
@@ -211,32 +205,18 @@ TEST(Walls, GhostsAreTheMirrorImagesOfTheirParticles) {
 TEST(Walls, WallsAtAnotherAngleGetNoCornerGhosts) {
   // A wedge of 135 degrees (normals (0, 1) and (1, 1) / sqrt 2): the two reflections in turn would
   // rotate a particle near the corner into the material. Only the walls' own ghosts are made.
-  problems::Scene sc;
-  sc.dim = 2;
-  sc.smoothing_factor = 1.2;
-  materials::Material m;
-  m.density = 1000;
-  m.eos = std::make_shared<materials::LinearEos>(1000, 1000);
-  m.strength = std::make_shared<materials::NoStrength>();
-  sc.materials = {m};
-  problems::BodySpec b;
-  b.lower_corner = {0, 0};
-  b.size = {1e-2, 1e-2};
-  b.counts = {10, 10};
-  b.velocity = {0, 0};
-  sc.bodies = {b};
+  problems::Scene sc = lattice_scene<2>(false, 10, sph::Vec<2>::Constant(1e-3));
   sc.walls = {problems::WallSpec{{0, 0}, {0, 1}}, problems::WallSpec{{0, 0}, {1, 1}}};
   auto walls = problems::build_walls<2>(sc);
-  sph::ParticleSystem<2> one_by_one(sc.materials, sc.sph, {walls[0]},
-                                    problems::build_particles<2>(sc));
+  sph::ParticleSystem<2> first(sc.materials, sc.sph, {walls[0]}, problems::build_particles<2>(sc));
   sph::ParticleSystem<2> both(sc.materials, sc.sph, walls, problems::build_particles<2>(sc));
   sph::ParticleSystem<2> other(sc.materials, sc.sph, {walls[1]}, problems::build_particles<2>(sc));
-  one_by_one.initialise();
+  first.initialise();
   both.initialise();
   other.initialise();
-  EXPECT_GT(one_by_one.n_ghost(), 0u);
+  EXPECT_GT(first.n_ghost(), 0u);
   EXPECT_GT(other.n_ghost(), 0u);
-  EXPECT_EQ(both.n_ghost(), one_by_one.n_ghost() + other.n_ghost());
+  EXPECT_EQ(both.n_ghost(), first.n_ghost() + other.n_ghost());
 }
 
 namespace {
