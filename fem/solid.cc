@@ -241,6 +241,37 @@ void Solid<dim>::initialise() {
 }
 
 template <int dim>
+void Solid<dim>::cell_geometry(const std::array<Vec<dim>, nodes_per_cell>& X, CellGradients& grad,
+                               std::array<double, qpoints_per_cell>& det) const {
+  using MatD = Eigen::Matrix<double, dim, dim>;
+  for (int q = 0; q < qpoints_per_cell; ++q) {
+    MatD J = MatD::Zero();
+    for (int a = 0; a < nodes_per_cell; ++a)
+      materials::add_outer(J, X[a], ref_grad_[q][a]);
+    det[q] = J.determinant();
+    const MatD inv_t = J.inverse().transpose();
+    for (int a = 0; a < nodes_per_cell; ++a)
+      grad[q][a] = inv_t * ref_grad_[q][a];
+  }
+}
+
+template <int dim>
+void Solid<dim>::assemble_cell_force(std::size_t c, const CellGradients& grad,
+                                     const std::array<double, qpoints_per_cell>& dV) {
+  // f_a = -int sigma grad N_a dV, the pressure (with the bulk viscosity) constant over the element
+  auto& f = cell_force_[c];
+  for (int a = 0; a < nodes_per_cell; ++a)
+    f[a] = Vec<dim>::Zero();
+  const double pq = p_[c] + q_[c];
+  for (int q = 0; q < qpoints_per_cell; ++q) {
+    Eigen::Matrix<double, dim, dim> sigma = block<dim>(history(c, q).s);
+    sigma.diagonal().array() -= pq;
+    for (int a = 0; a < nodes_per_cell; ++a)
+      f[a] -= dV[q] * (sigma * grad[q][a]);
+  }
+}
+
+template <int dim>
 void Solid<dim>::compute_forces(double dt) {
   using MatD = Eigen::Matrix<double, dim, dim>;
   const long n = long(cell_nodes_.size()), n_live = long(live_.size());
@@ -260,31 +291,28 @@ void Solid<dim>::compute_forces(double dt) {
     // Kinematics: L from v^{n+1/2} on the mid-step mesh x^{n+1/2} = x^{n+1} - dt/2 v^{n+1/2} (then
     // a rigid rotation increment gives an exactly skew L, whose Hughes–Winget rotation is the
     // increment itself); volume and forces on the end-of-step mesh.
-    std::array<std::array<Vec<dim>, nodes_per_cell>, qpoints_per_cell> grad;
+    std::array<Vec<dim>, nodes_per_cell> X_mid;
+    for (int a = 0; a < nodes_per_cell; ++a)
+      X_mid[a] = X[a] - (0.5 * dt) * V[a];
+    CellGradients grad, grad_mid;
+    std::array<double, qpoints_per_cell> dV, dV_mid, det_end, det_mid;
+    cell_geometry(X, grad, det_end);
+    cell_geometry(X_mid, grad_mid, det_mid);
     std::array<MatD, qpoints_per_cell> L;
-    std::array<double, qpoints_per_cell> dV, dV_mid;
     // det_lo over both meshes (the inversion test), the ratio's over the end-of-step one alone
     constexpr double inf = std::numeric_limits<double>::infinity();
     double volume = 0, div = 0, volume_mid = 0, det_lo = inf, det_lo_end = inf, det_hi = 0;
     for (int q = 0; q < qpoints_per_cell; ++q) {
-      MatD J = MatD::Zero(), J_mid = MatD::Zero();
-      for (int a = 0; a < nodes_per_cell; ++a) {
-        materials::add_outer(J, X[a], ref_grad_[q][a]);
-        materials::add_outer(J_mid, Vec<dim>(X[a] - (0.5 * dt) * V[a]), ref_grad_[q][a]);
-      }
-      const double det = J.determinant(), det_mid = J_mid.determinant();
-      det_lo = std::min({det_lo, det, det_mid});
+      const double det = det_end[q];
+      det_lo = std::min({det_lo, det, det_mid[q]});
       det_lo_end = std::min(det_lo_end, det);
       det_hi = std::max(det_hi, det);
-      const MatD inv_t = J.inverse().transpose(), inv_t_mid = J_mid.inverse().transpose();
       L[q] = MatD::Zero();
-      for (int a = 0; a < nodes_per_cell; ++a) {
-        grad[q][a] = inv_t * ref_grad_[q][a];
-        materials::add_outer(L[q], V[a], Vec<dim>(inv_t_mid * ref_grad_[q][a]));
-      }
+      for (int a = 0; a < nodes_per_cell; ++a)
+        materials::add_outer(L[q], V[a], grad_mid[q][a]);
       dV[q] = det * ref_weight_[q];
       volume += dV[q];
-      dV_mid[q] = det_mid * ref_weight_[q];
+      dV_mid[q] = det_mid[q] * ref_weight_[q];
       volume_mid += dV_mid[q];
       div += L[q].trace() * dV_mid[q];
     }
@@ -367,17 +395,7 @@ void Solid<dim>::compute_forces(double dt) {
                                                     rho * c_[c] * c_[c], G, c_l));
     dt_cell_[c] = l_step / (qv + std::sqrt(qv * qv + c_l * c_l));
 
-    // internal forces f_a = -int sigma grad N_a dV, the pressure constant over the element
-    auto& f = cell_force_[c];
-    for (int a = 0; a < nodes_per_cell; ++a)
-      f[a] = Vec<dim>::Zero();
-    const double pq = p_[c] + q_visc;
-    for (int q = 0; q < qpoints_per_cell; ++q) {
-      MatD sigma = block<dim>(history(std::size_t(c), q).s);
-      sigma.diagonal().array() -= pq;
-      for (int a = 0; a < nodes_per_cell; ++a)
-        f[a] -= dV[q] * (sigma * grad[q][a]);
-    }
+    assemble_cell_force(std::size_t(c), grad, dV);
   }
   failed_.clear();
   failed_why_.clear();
@@ -387,9 +405,20 @@ void Solid<dim>::compute_forces(double dt) {
       failed_why_.push_back(bad[c] == 1 ? "inverted" : "equation of state");
     }
   if (!failed_.empty() && opt_.keep_failed) {
-    for (const long c : failed_) // left out of this step's forces; the caller converts them
-      for (auto& f : cell_force_[c])
-        f = Vec<dim>::Zero();
+    // Left out of this step's end forces; the caller converts them. The leapfrog gave the nodes
+    // the mean of the start and end forces' work over the step, and the end forces are now zero:
+    // the element gives up half its start forces' work, dt/2 sum_a f_a . v_a (v at mid-step), so
+    // that the energy the nodes gained is the energy it lost (a sound element books the mean of
+    // its start and end stress times its volume change, the same work).
+    for (const long c : failed_) {
+      auto& force = cell_force_[c];
+      double work = 0;
+      for (int a = 0; a < nodes_per_cell; ++a) {
+        work += force[a].dot(v_[cell_nodes_[c][a]]);
+        force[a] = Vec<dim>::Zero();
+      }
+      e_[c] -= 0.5 * dt * work / mass_[c];
+    }
   } else if (!failed_.empty()) {
     const long first_bad = failed_.front();
     std::ostringstream msg;
@@ -797,14 +826,28 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   f_ext_ = s.f_ext;
   for (std::size_t k = 0; k < nn; ++k) // until the next update (removals use it)
     f_int_[k] = m_[k] * a_[k] - (f_ext_.empty() ? Vec<dim>::Zero() : f_ext_[k]);
-  for (std::size_t c = 0; c < nc; ++c)
-    if (!alive_[c])
-      for (auto& f : cell_force_[c])
-        f = Vec<dim>::Zero();
   for (std::size_t k = 0; k < nq; ++k) {
     qp_[k]->s = s.qp_s[k];
     qp_[k]->eps_p = s.qp_eps_p[k];
     qp_[k]->T = s.qp_T[k];
+  }
+  // each element's forces in the present state (a removal takes them off its nodes, and an
+  // element that fails in the next step gives up their work): the mesh's stress on its mesh
+  for (std::size_t c = 0; c < nc; ++c) {
+    if (!alive_[c]) {
+      for (auto& f : cell_force_[c])
+        f = Vec<dim>::Zero();
+      continue;
+    }
+    std::array<Vec<dim>, nodes_per_cell> X;
+    for (int a = 0; a < nodes_per_cell; ++a)
+      X[a] = x_[cell_nodes_[c][a]];
+    CellGradients grad;
+    std::array<double, qpoints_per_cell> dV;
+    cell_geometry(X, grad, dV);
+    for (int q = 0; q < qpoints_per_cell; ++q)
+      dV[q] *= ref_weight_[q];
+    assemble_cell_force(c, grad, dV);
   }
   steps_ = s.steps;
   wall_energy_ = s.wall_energy;

@@ -243,6 +243,13 @@ class Solid {
   /// Per element: kinematics, stress update, EOS, element forces; then nodal sums. `dt` is the
   /// step just taken (0 for the initial state: no increments, forces of the present stress).
   void compute_forces(double dt);
+  using CellGradients = std::array<std::array<Vec<dim>, nodes_per_cell>, qpoints_per_cell>;
+  /// The shape gradients grad N_a and det J at each Gauss point of an element with nodes at X.
+  void cell_geometry(const std::array<Vec<dim>, nodes_per_cell>& X, CellGradients& grad,
+                     std::array<double, qpoints_per_cell>& det) const;
+  /// Element c's forces on its nodes (cell_force_) from its Gauss points' stress, p and q.
+  void assemble_cell_force(std::size_t c, const CellGradients& grad,
+                           const std::array<double, qpoints_per_cell>& dV);
   void apply_walls(double dt);
   /// Pressure and sound speed of element c from its density and energy (after energy came in).
   void update_eos(std::size_t c);

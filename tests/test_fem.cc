@@ -334,6 +334,32 @@ TEST(FemSolid, TheNonFiniteGuardNamesTheFirstBadElement) {
   EXPECT_NO_THROW(bar.solid.check_finite());
 }
 
+TEST(FemSolid, AnElementRemovedRightAfterARestartTakesItsRestoredForcesOffItsNodes) {
+  // A copper bar 10 us into its impact (the wave half-way up), checkpointed, and restored into a
+  // fresh solid whose own forces are those of its unstressed start. Removing an element behind
+  // the wave front at once must leave the nodes the same accelerations as in the run that went on
+  // (before, the restored solid took its start's zero forces off the nodes, and its accelerations
+  // there kept the removed element's pull).
+  const auto copper = elastic(8930, 3940, 45e9);
+  UniaxialBar run(copper, 0.1, 40, 100.0);
+  double t = 0;
+  run.run_to(t, 10e-6);
+  UniaxialBar restarted(copper, 0.1, 40, 100.0);
+  restarted.solid.restore(run.solid.snapshot());
+  const std::size_t c = 5; // x = 0.0125 m: stressed (the front is near x = 0.04 m)
+  ASSERT_GT(std::abs(run.sigma_xx(c)), 1e8);
+  run.solid.remove_element(c);
+  restarted.solid.remove_element(c);
+  double scale = 0;
+  for (const auto& a : run.solid.accelerations())
+    scale = std::max(scale, a.norm());
+  ASSERT_GT(scale, 0);
+  for (std::size_t k = 0; k < run.solid.n_nodes(); ++k)
+    EXPECT_LT((restarted.solid.accelerations()[k] - run.solid.accelerations()[k]).norm(),
+              1e-12 * scale)
+        << "node " << k;
+}
+
 TEST(FemSolid, CopperPistonElasticPrecursorAndHel) {
   // REFERENCES: Cu, Mie-Gruneisen (8930, 3940, s 1.49, Gamma0 2), G 45 GPa, Y0 90 MPa, piston 20
   // m/s: precursor c_L = 4716 m/s, HEL = (K + 4G/3) / (2G) Y0 = 198.6 MPa

@@ -251,6 +251,45 @@ TEST(Hybrid, AnElementItsEosRefusesConvertsAndIsLoggedSo) {
   EXPECT_EQ(hybrid.log()[0].criterion, "equation of state");
 }
 
+TEST(Hybrid, AnElementThatFailsGivesUpTheWorkItsStartForcesDidOverTheStep) {
+  // One 1 x 1 mm element of hot iron (e = 2e5 J/kg: 2.8 GPa), its corner at the origin driven
+  // into it, 0.8 mm in one step of 0.1 us (it inverts) or 0.6 mm (the EOS refuses 0.4 of the
+  // volume). The step's first kick gave the nodes half the work of the start forces f; the failed
+  // element's end forces are zero, so it must give up that half itself, dt/2 sum f . v(mid-step).
+  // The kinetic energy then changes by that less dt^2/8 sum m a^2 (a = f / m: (v_mid^2 - v^2) / 2
+  // with v_mid = v + dt/2 a), and that is the whole change of the mesh's energy. (Kept at its start
+  // energy, the element lost nothing while the nodes lost 1.1 and 0.8 kJ/m.)
+  for (const double move : {0.8e-3, 0.6e-3}) {
+    SCOPED_TRACE("corner moved " + std::to_string(move * 1e3) + " mm");
+    fem::FemOptions keep;
+    keep.keep_failed = true;
+    fem::Solid<2> solid({iron()}, keep, {});
+    dealii::GridGenerator::hyper_rectangle(solid.triangulation(), dealii::Point<2>(0, 0),
+                                           dealii::Point<2>(1e-3, 1e-3));
+    solid.setup({{0, Eigen::Vector2d::Zero(), 2e5}});
+    solid.initialise();
+    const double dt = 1e-7;
+    auto snap = solid.snapshot();
+    for (std::size_t k = 0; k < solid.n_nodes(); ++k)
+      if (solid.positions()[k].norm() < 1e-12) snap.v[k] = fem::Vec<2>(move, move) / dt;
+    solid.restore(snap);
+    double leapfrog = 0; // dt^2/8 sum m a^2
+    for (std::size_t k = 0; k < solid.n_nodes(); ++k)
+      leapfrog += dt * dt / 8 * solid.nodal_masses()[k] * solid.accelerations()[k].squaredNorm();
+    const auto start = solid.totals();
+    solid.advance(dt);
+    ASSERT_EQ(solid.failed_elements(), std::vector<long>{0});
+    const auto end = solid.totals();
+    const double kinetic_change = end.kinetic - start.kinetic;
+    std::printf("%s: kinetic energy %+.4e J/m, internal %+.4e J/m, total %+.4e J/m (leapfrog "
+                "-%.4e)\n",
+                solid.failure_reasons()[0], kinetic_change, end.internal - start.internal,
+                end.total() - start.total(), leapfrog);
+    EXPECT_GT(std::abs(kinetic_change), 50 * leapfrog); // the forces did work
+    EXPECT_NEAR(end.total() - start.total(), -leapfrog, 1e-9 * std::abs(kinetic_change));
+  }
+}
+
 /// Iron whose EOS, once `refuse` is set, refuses every state (as one refuses a state beyond its
 /// range): to make a conversion fail on demand.
 struct RefusingIron final : materials::EquationOfState {
