@@ -148,7 +148,11 @@ int main(int argc, char** argv) {
       cli.add_subcommand("list", "list the scene files under a folder, each read and checked");
   list->add_option("dir", list_dir, "the folder (default: ./problems, else the source tree's)");
 
-  auto* params = cli.add_subcommand("params", "print every parameter with its documentation");
+  auto* params = cli.add_subcommand(
+      "params", "print every parameter with its documentation, as a parameter file of defaults");
+  bool patterns = false;
+  params->add_flag("--patterns", patterns,
+                   "instead: each parameter's allowed values and documentation");
 
   try {
     cli.parse(argc, argv);
@@ -158,7 +162,7 @@ int main(int argc, char** argv) {
   }
 
   if (params->parsed()) {
-    std::cout << io::describe_parameters();
+    std::cout << io::describe_parameters(patterns);
     return 0;
   }
   if (list->parsed()) return list_scenes(list_dir);

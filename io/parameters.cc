@@ -882,11 +882,11 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
   return sc;
 }
 
-std::string describe_parameters() {
+std::string describe_parameters(bool patterns) {
   ParameterHandler ph;
   declare_all(ph, Counts{1, 1, 1});
   std::ostringstream out;
-  ph.print_parameters(out, ParameterHandler::PRM);
+  ph.print_parameters(out, patterns ? ParameterHandler::Description : ParameterHandler::PRM);
   return out.str();
 }
 

@@ -35,7 +35,9 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
 /// The message of a deal.II exception, without its banner and backtrace.
 std::string message_of(const dealii::ExceptionBase& e);
 
-/// The full parameter set with its documentation, for `impact params`.
-std::string describe_parameters();
+/// The full parameter set with its documentation, for `impact params`: a parameter file of the
+/// defaults, or (`patterns`) each parameter's allowed values (its deal.II pattern) and
+/// documentation.
+std::string describe_parameters(bool patterns = false);
 
 } // namespace io

@@ -52,6 +52,12 @@ if grep -q "set CFL *= 0.25" "$work/over/parameters.prm"; then
 else
   echo "FAIL include_then_override_takes_the_override"; fail=1
 fi
+check params_patterns 0 "" "$impact" params --patterns
+if grep -q "set CFL *= *A floating point number v such that" "$work/params_patterns.out"; then
+  echo "ok   params_patterns_names_the_allowed_values"; passed=$((passed + 1))
+else
+  echo "FAIL params_patterns_names_the_allowed_values"; fail=1
+fi
 check missing_body 2 "no subsection Body 2" "$impact" run "$scene" -q --set "Number of bodies=2"
 check behind_wall 2 "behind Wall 1" "$impact" run "$scene" -q --set "Wall 1/Normal=0, -1"
 printf '%s\n' '$MeshFormat' '2.2 0 8' '$EndMeshFormat' '$Nodes' 4 '1 0 0 0' '2 0.01 0 0' \
