@@ -112,6 +112,10 @@ set_tests_properties(regression_taylor_plate_fem PROPERTIES FIXTURES_REQUIRED ta
 add_test(NAME regression_taylor_plate_hybrid COMMAND regression_tests --gtest_filter=TaylorPlate.Hybrid*)
 set_tests_properties(regression_taylor_plate_hybrid PROPERTIES FIXTURES_REQUIRED taylor_plate_hybrid
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
+add_test(NAME regression_taylor_plate_methods COMMAND regression_tests --gtest_filter=TaylorPlate.MethodsAgree*)
+set_tests_properties(regression_taylor_plate_methods PROPERTIES
+                     FIXTURES_REQUIRED "taylor_plate_sph;taylor_plate_asph;taylor_plate_fem;taylor_plate_hybrid"
+                     ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)
 add_test(NAME regression_taylor_plate_jc COMMAND regression_tests --gtest_filter=TaylorPlate.JohnsonCook*)
 set_tests_properties(regression_taylor_plate_jc PROPERTIES FIXTURES_REQUIRED taylor_plate_jc
                      ENVIRONMENT IMPACT_TEST_OUTPUT=${IMPACT_TEST_OUTPUT} LABELS regression)

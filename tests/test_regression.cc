@@ -51,14 +51,18 @@ static void expect_wall_took_the_bottom_row(const nlohmann::json& s) {
   EXPECT_LT(walls, 2e-2);
 }
 
-TEST(TaylorPlate, SphShapeWithinTheSpreadOfTable1) {
-  // Table 1 spread: heights 2.09-2.18 cm, widths 1.52-1.93 cm; energy: the rigid ghost wall and
-  // the leapfrog, measured 3.8e-5
+TEST(TaylorPlate, SphShapeWithinTheIssueBoundsAroundTable1) {
+  // The issue's bounds, [2.00, 2.25] x [1.45, 2.00] cm, around Table 1's spread (heights
+  // 2.09-2.18 cm, widths 1.52-1.93 cm): measured 2.075 x 1.927, 0.015 cm below Table 1's lowest
+  // height. The bounds alone pass a yield stress a third too high (a reviewer's run: 2.196 x
+  // 1.656); TaylorPlate.MethodsAgreeOnTheHeight holds the height to the mesh's. Energy: the rigid
+  // ghost wall and the leapfrog, measured 3.8e-5.
   expect_taylor_plate(summary("taylor_plate_sph"), 0.0200, 1e-3);
 }
 
-TEST(TaylorPlate, AsphShapeWithinTheSpreadOfTable1) {
-  // Table 1: ASPH 2.14 x 1.62, EPIC-2 2.11 x 1.70, Libersky & Petschek 2.18 x 1.52
+TEST(TaylorPlate, AsphShapeWithinTheIssueBoundsAroundTable1) {
+  // The issue's bounds, [2.00, 2.25] x [1.45, 1.85] cm; Table 1: ASPH 2.14 x 1.62, EPIC-2 2.11 x
+  // 1.70, Libersky & Petschek 2.18 x 1.52; measured 2.113 x 1.773
   const auto s = summary("taylor_plate_asph");
   std::printf("impact-end void %.2f dx\n", s["observables"]["impact_end_void_over_spacing"].get<double>());
   expect_taylor_plate(s, 0.0185, 1e-3);
@@ -129,6 +133,28 @@ TEST(TaylorPlate, JohnsonCookPlateIsTheSameForParticlesAndElements) {
               100 * h_asph, 100 * h_fem);
   EXPECT_NEAR(h_sph, h_fem, 0.01 * h_fem);
   EXPECT_NEAR(h_asph, h_fem, 0.025 * h_fem);
+}
+
+TEST(TaylorPlate, MethodsAgreeOnTheHeight) {
+  // Four discretisations of one plate, each scene with its own copy of the material: SPH, ASPH and
+  // the hybrid against the FE mesh (the JC plate's test, for elastic-perfectly plastic iron).
+  // Measured: FE 2.074, SPH 2.075, ASPH 2.113, hybrid 2.091 cm (ASPH 1-2 % above the mesh on this
+  // lattice, as with Johnson-Cook). A yield stress a third too high in one scene raises its height
+  // by 0.10-0.12 cm (5-6 %: a reviewer's runs at 0.8 GPa: SPH 2.196, ASPH 2.209, FE 2.178 cm).
+  // The widths are not compared: SPH's gaps near the wall widen it to 1.93 cm against the mesh's
+  // 1.78 (the README's void).
+  const auto fem = summary("taylor_plate_fem");
+  const double h_fem = fem["observables"]["final_height_m"];
+  struct Case {
+    const char* run;
+    double tolerance;
+  };
+  for (const Case& c : {Case{"taylor_plate_sph", 0.01}, Case{"taylor_plate_asph", 0.025},
+                        Case{"taylor_plate_hybrid", 0.015}}) {
+    const double h = summary(c.run)["observables"]["final_height_m"];
+    std::printf("%s height %.4f cm, FE %.4f cm\n", c.run, 100 * h, 100 * h_fem);
+    EXPECT_NEAR(h, h_fem, c.tolerance * h_fem) << c.run;
+  }
 }
 
 TEST(TaylorPlate, HybridShapeWithinTheIssueBounds) {

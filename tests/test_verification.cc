@@ -91,8 +91,11 @@ TEST(Noh, SphAndAsphErrorsFallWithResolution) {
     expect_falling(st.rho, "density");
     expect_falling(st.p, "pressure");
     // the wall heating at the centre limits SPH's Noh below first order; asserted: clearly
-    // converging. Measured L1 density 0.098 ... 0.027 (SPH), 0.108 ... 0.027 (ASPH).
+    // converging, and to the exact solution: measured L1 density 0.098 ... 0.027 (SPH), 0.108 ...
+    // 0.027 (ASPH), asserted under 0.035 at N = 800 (the pressure's error levels off in ASPH,
+    // 0.0084 -> 0.0078 from 400 to 800: only its fall is asserted)
     EXPECT_GT(observed_order(st.n, st.rho), 0.4) << method;
+    EXPECT_LT(st.rho.back(), 0.035) << method;
   }
 }
 
@@ -189,13 +192,16 @@ TEST(Sedov2d, SphAndAsphErrorsFallWithResolution) {
   // Measured L1 density: SPH 0.737, 0.680, 0.542, 0.408 at spacings 0.028 ... 0.01 (2600 ...
   // 20000 particles; orders: density 0.58, velocity 1.00, pressure 0.91); ASPH (ideal H) 0.499,
   // 0.431, 0.418, 0.410 at 0.028 ... 0.014 (orders 0.29 / 0.69 / 0.50). Asserted: every error
-  // falls; density orders above 0.5 (SPH) and 0.2 (ASPH).
+  // falls; density orders above 0.5 (SPH) and 0.2 (ASPH), velocity orders above 0.8 and 0.5 (ASPH's
+  // density error levels off: its velocity's still falls at 0.69); the finest density error
+  // under 0.45 (an ASPH that levelled off at the coarsest's 0.5 would pass the orders alone).
   struct Case {
     std::string method;
     std::vector<double> dx;
-    double order;
+    double order, order_u;
   };
-  for (const Case& c : {Case{"sph", {0.028, 0.02, 0.014, 0.01}, 0.5}, Case{"asph", {0.028, 0.02, 0.017, 0.014}, 0.2}}) {
+  for (const Case& c : {Case{"sph", {0.028, 0.02, 0.014, 0.01}, 0.5, 0.8},
+                        Case{"asph", {0.028, 0.02, 0.017, 0.014}, 0.2, 0.5}}) {
     std::vector<double> n;
     for (double d : c.dx) n.push_back(1 / d);
     const auto st = gas_study("sedov2d_sph", c.method, n, [&](double k) {
@@ -207,5 +213,7 @@ TEST(Sedov2d, SphAndAsphErrorsFallWithResolution) {
     expect_falling(st.u, "velocity");
     expect_falling(st.p, "pressure");
     EXPECT_GT(observed_order(n, st.rho), c.order) << c.method;
+    EXPECT_GT(observed_order(n, st.u), c.order_u) << c.method;
+    EXPECT_LT(st.rho.back(), 0.45) << c.method;
   }
 }
