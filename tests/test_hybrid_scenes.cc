@@ -96,7 +96,9 @@ TEST(HybridScenes, ConversionKeepsAUniformStress) {
     ASSERT_GT(n, 100);
     std::printf("%s: interior pressure %.4e Pa, the largest %.4e Pa\n", method, sum / n, p0);
     EXPECT_GT(p0, 0.99e9);
-    EXPECT_GT(sum / n, 0.97 * 0.9946e9) << method;
+    // (two-sided: a conversion that made the particles denser would raise it, 1 % of density
+    // by some 1 GPa: K = rho0 c0^2 = 1.0e11 Pa)
+    EXPECT_NEAR(sum / n, 0.9946e9, 0.03 * 0.9946e9) << method;
   }
 }
 
