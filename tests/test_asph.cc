@@ -318,8 +318,9 @@ static problems::Scene asph_2d_ideal_h() {
 }
 
 TEST(AsphIdealH, FindsTheSpacingOfAnAnisotropicLattice) {
-  // A lattice with spacing 0.7 dx along x and dx along y, at rest, starting from an isotropic H:
-  // the ideal-H update alone (no flow, no G smoothing) must find H ~ 1.2 diag(0.7 dx, dx).
+  // A lattice with spacing 0.7 dx along x and dx along y, at rest, starting from an isotropic H
+  // of the wrong area (1.2 dx I, 1.43x the lattice's): the ideal-H update alone (no flow, no G
+  // smoothing) must find H ~ 1.2 diag(0.7 dx, dx), its shape and its size.
   problems::Scene sc = asph_2d_ideal_h();
   const double dx = 1e-3;
   set_linear_lattice(sc, 0.0, 20, dx, -10 * dx);
@@ -327,7 +328,7 @@ TEST(AsphIdealH, FindsTheSpacingOfAnAnisotropicLattice) {
   sc.bodies[0].size = {0.7 * 40 * dx, 20 * dx};
   sc.bodies[0].counts = {40, 20};
   auto particles = problems::build_particles<2>(sc);
-  for (auto& h : particles.h) h = 1.2 * std::sqrt(0.7) * dx; // isotropic, of the right area
+  for (auto& h : particles.h) h = 1.2 * dx; // isotropic, of the wrong area
   sph::ParticleSystem<2> sys(sc.materials, sc.sph, {}, particles);
   sys.initialise();
   for (int k = 0; k < 40; ++k) sys.advance(1e-9);

@@ -202,7 +202,9 @@ TEST(Stability, LargestStableCourantNumberOnTheTaylorPlate) {
     const double cfl = largest_stable_cfl(variant, reference, reference, 1.0, 5);
     std::printf("Taylor plate %s: largest stable CFL %.3f (default %.2f)\n", variant.c_str(), cfl,
                 reference);
-    EXPECT_GT(cfl, reference) << variant; // the default keeps a margin
+    // the default keeps a margin of at least half again (measured: SPH 0.93, ASPH and FE at the
+    // parameter's end, 1.0; bisection to 0.022)
+    EXPECT_GT(cfl, 1.5 * reference) << variant;
   }
 }
 
