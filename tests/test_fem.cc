@@ -625,7 +625,10 @@ TEST(FemSolid, SymmetryPlaneHoldsTheNodesThatReachItAndAnAnvilLetsThemGo) {
     EXPECT_NEAR(p[0], p0[0], 1e-12 * std::abs(p0[0])); // frictionless either way
     if (symmetry) {
       EXPECT_LT(highest, 1e-15);
-      EXPECT_GT(pulled, 0.0);
+      // and in tension: the release pulls the bottom row with about the impact stress, rho c_L v
+      // = 7850 x 5900 x 10 = 4.6e8 Pa, on its 2.5 mm share of an edge and its lumped mass rho
+      // (2.5 mm)^2 / 2: 4.7e7 m/s^2 (measured 6.2e7); asserted half that
+      EXPECT_GT(pulled, 0.5 * 2 * 4.6e8 / (7850 * 2.5e-3));
     } else {
       EXPECT_GT(highest, 1e-6);          // it left the wall
       EXPECT_LT(p[1] / p0[1], -0.5);     // and flies off upwards
