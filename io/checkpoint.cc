@@ -17,7 +17,11 @@ namespace io {
 
 namespace {
 
-constexpr const char* format_name = "impact-checkpoint-2";
+// -3: a ghost's source code may be negative (an image across a corner of walls, minus the walls'
+// bit mask), which a reader of -2 would take for a wall index; -2 files still read (their codes
+// are all single walls)
+constexpr const char* format_name = "impact-checkpoint-3";
+constexpr const char* format_name_before = "impact-checkpoint-2";
 
 /// Closes an HDF5 handle at the end of its scope.
 class Handle {
@@ -215,10 +219,12 @@ void write_file(const std::string& path, const char* format, const Header& h, Bo
   commit_file(tmp, path);
 }
 
-/// Open `path`, check it is a checkpoint of `format` (`what` names the kind in the error) and of
-/// this dimension, read its header, then hand the reader to `body(Reader&)`.
+/// Open `path`, check it is a checkpoint of `format` or of the `older` one that still reads
+/// (`what` names the kind in the error) and of this dimension, read its header, then hand the
+/// reader to `body(Reader&)`.
 template <int dim, class Body>
-Header read_file(const std::string& path, const char* format, const char* what, Body&& body) {
+Header read_file(const std::string& path, const char* format, const char* older, const char* what,
+                 Body&& body) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (!std::filesystem::is_regular_file(path))
     throw CheckpointError(path + ": no such checkpoint file");
@@ -228,8 +234,11 @@ Header read_file(const std::string& path, const char* format, const char* what, 
   if (!file.valid())
     throw CheckpointError(path + ": cannot open (truncated or damaged HDF5 file?)");
   Reader rd(file, path);
-  if (rd.text("format") != format)
-    rd.fail(std::string("not ") + what + " (format " + rd.text("format") + ")");
+  const std::string found = rd.text("format");
+  if (found != format && !(older && found == older))
+    rd.fail(std::string("not ") + what + " of this version (format " + found +
+            ", this build reads " + format +
+            (older ? std::string(" and ") + older : std::string()) + ")");
   if (rd.number<int>("dim") != dim)
     rd.fail("a " + std::to_string(rd.number<int>("dim")) + "D checkpoint, the scene is " +
             std::to_string(dim) + "D");
@@ -360,7 +369,7 @@ void write_checkpoint(const std::string& path, const Checkpoint<dim>& c) {
 template <int dim>
 Checkpoint<dim> read_checkpoint(const std::string& path) {
   Checkpoint<dim> c;
-  const Header h = read_file<dim>(path, format_name, "an impact checkpoint",
+  const Header h = read_file<dim>(path, format_name, format_name_before, "an impact checkpoint",
                                   [&](Reader& rd) { get_particles<dim>(rd, c.state); });
   take_header(c, h);
   return c;
@@ -423,7 +432,7 @@ void write_fem_checkpoint(const std::string& path, const FemCheckpoint<dim>& c) 
 template <int dim>
 FemCheckpoint<dim> read_fem_checkpoint(const std::string& path) {
   FemCheckpoint<dim> c;
-  const Header h = read_file<dim>(path, fem_format_name, "an FE checkpoint",
+  const Header h = read_file<dim>(path, fem_format_name, nullptr, "an FE checkpoint",
                                   [&](Reader& rd) { get_fem<dim>(rd, c.state, ""); });
   take_header(c, h);
   return c;
@@ -431,7 +440,9 @@ FemCheckpoint<dim> read_fem_checkpoint(const std::string& path) {
 
 namespace {
 
-constexpr const char* hybrid_format_name = "impact-hybrid-checkpoint-6";
+// -7: the particles' ghost codes as in impact-checkpoint-3 (-6 files still read)
+constexpr const char* hybrid_format_name = "impact-hybrid-checkpoint-7";
+constexpr const char* hybrid_format_name_before = "impact-hybrid-checkpoint-6";
 // (a criterion's code is its place here: new ones go at the end, so older checkpoints still read)
 const std::vector<std::string> criteria{"inverted",  "plastic strain", "jacobian ratio",
                                         "time step", "at start",       "equation of state"};
@@ -472,47 +483,49 @@ void write_hybrid_checkpoint(const std::string& path, const HybridCheckpoint<dim
 template <int dim>
 HybridCheckpoint<dim> read_hybrid_checkpoint(const std::string& path) {
   HybridCheckpoint<dim> c;
-  const Header h = read_file<dim>(path, hybrid_format_name, "a hybrid checkpoint", [&](Reader& rd) {
-    get_particles<dim>(rd, c.particles);
-    get_fem<dim>(rd, c.mesh, "mesh_");
-    auto& k = c.coupling;
-    using V = Eigen::Matrix<double, dim, 1>;
-    k.iface_nodes = rd.data<int>("coupling/iface_nodes");
-    k.near_nodes = rd.data<int>("coupling/near_nodes");
-    k.forces = rd.data<V>("coupling/forces", long(k.iface_nodes.size()));
-    k.power = rd.data<double>("coupling/power");
-    k.node_h = rd.data<double>("coupling/node_h", long(k.iface_nodes.size()));
-    k.node_x_sel = rd.data<V>("coupling/node_x_sel");
-    k.particle_x_sel = rd.data<V>("coupling/particle_x_sel");
-    const auto scalars = rd.data<double>("coupling/scalars", 5);
-    k.support_sel = scalars[0];
-    k.margin = scalars[1];
-    k.node_support = scalars[2];
-    k.work = scalars[3];
-    k.heat = scalars[4];
-    const int kind = rd.data<int>("coupling/interface_points", 1)[0];
-    if (kind != 0 && kind != 1) rd.fail("coupling/interface_points is neither 0 nor 1");
-    k.interface =
-        kind == 0 ? coupling::InterfacePoints::nodes : coupling::InterfacePoints::sub_cells;
-    for (const auto& r : rd.data<EventRow>("coupling/log")) {
-      coupling::ConversionEvent e;
-      const int code = int(r[3]);
-      if (code < 0 || code >= int(criteria.size())) rd.fail("coupling/log has an unknown criterion");
-      e.element = long(r[0]);
-      e.time = r[1];
-      e.step = long(r[2]);
-      e.criterion = criteria[std::size_t(code)];
-      e.particles = int(r[4]);
-      e.mass_before = r[5];
-      e.mass_after = r[6];
-      e.momentum_before = {r[7], r[8], r[9]};
-      e.momentum_after = {r[10], r[11], r[12]};
-      e.energy_before = r[13];
-      e.energy_after = r[14];
-      e.momentum_scale = r[15];
-      k.log.push_back(e);
-    }
-  });
+  const Header h = read_file<dim>(
+      path, hybrid_format_name, hybrid_format_name_before, "a hybrid checkpoint", [&](Reader& rd) {
+        get_particles<dim>(rd, c.particles);
+        get_fem<dim>(rd, c.mesh, "mesh_");
+        auto& k = c.coupling;
+        using V = Eigen::Matrix<double, dim, 1>;
+        k.iface_nodes = rd.data<int>("coupling/iface_nodes");
+        k.near_nodes = rd.data<int>("coupling/near_nodes");
+        k.forces = rd.data<V>("coupling/forces", long(k.iface_nodes.size()));
+        k.power = rd.data<double>("coupling/power");
+        k.node_h = rd.data<double>("coupling/node_h", long(k.iface_nodes.size()));
+        k.node_x_sel = rd.data<V>("coupling/node_x_sel");
+        k.particle_x_sel = rd.data<V>("coupling/particle_x_sel");
+        const auto scalars = rd.data<double>("coupling/scalars", 5);
+        k.support_sel = scalars[0];
+        k.margin = scalars[1];
+        k.node_support = scalars[2];
+        k.work = scalars[3];
+        k.heat = scalars[4];
+        const int kind = rd.data<int>("coupling/interface_points", 1)[0];
+        if (kind != 0 && kind != 1) rd.fail("coupling/interface_points is neither 0 nor 1");
+        k.interface =
+            kind == 0 ? coupling::InterfacePoints::nodes : coupling::InterfacePoints::sub_cells;
+        for (const auto& r : rd.data<EventRow>("coupling/log")) {
+          coupling::ConversionEvent e;
+          const int code = int(r[3]);
+          if (code < 0 || code >= int(criteria.size()))
+            rd.fail("coupling/log has an unknown criterion");
+          e.element = long(r[0]);
+          e.time = r[1];
+          e.step = long(r[2]);
+          e.criterion = criteria[std::size_t(code)];
+          e.particles = int(r[4]);
+          e.mass_before = r[5];
+          e.mass_after = r[6];
+          e.momentum_before = {r[7], r[8], r[9]};
+          e.momentum_after = {r[10], r[11], r[12]};
+          e.energy_before = r[13];
+          e.energy_after = r[14];
+          e.momentum_scale = r[15];
+          k.log.push_back(e);
+        }
+      });
   take_header(c, h);
   return c;
 }

@@ -301,6 +301,27 @@ TEST(Checkpoint, TruncatedOrForeignFilesGetAClearError) {
   EXPECT_THROW(run_steps("asph", 10, (dir / "other").string(), good), io::CheckpointError);
   EXPECT_EQ(io::read_checkpoint<2>(good).step, 5);
   EXPECT_THROW(io::read_checkpoint<3>(good), io::CheckpointError);
+  // the format before this one (its ghost codes all single walls) still reads; an older one is
+  // refused with both names (the attribute's bytes changed in place: same length, no checksum)
+  auto with_format = [&](const std::string& name) {
+    std::string b = read(good);
+    const auto at = b.find("impact-checkpoint-3");
+    EXPECT_NE(at, std::string::npos);
+    if (at != std::string::npos) b.replace(at, name.size(), name);
+    const std::string f = (dir / (name + ".h5")).string();
+    std::ofstream(f, std::ios::binary) << b;
+    return f;
+  };
+  EXPECT_EQ(io::read_checkpoint<2>(with_format("impact-checkpoint-2")).step, 5);
+  try {
+    io::read_checkpoint<2>(with_format("impact-checkpoint-1"));
+    ADD_FAILURE() << "a checkpoint of format impact-checkpoint-1 was read";
+  } catch (const io::CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("format impact-checkpoint-1, this build reads "
+                                         "impact-checkpoint-3 and impact-checkpoint-2"),
+              std::string::npos)
+        << e.what();
+  }
   // a NaN in the state (a file damaged, or written by hand) is refused when read, not steps later
   auto c = io::read_checkpoint<2>(good);
   c.state.particles.e[7] = std::numeric_limits<double>::quiet_NaN();
