@@ -55,6 +55,8 @@ void declare_material(ParameterHandler& ph) {
   ph.declare_entry("c0", "3630", Patterns::Double(1e-12), "bulk sound speed [m/s]");
   ph.declare_entry("s", "1.8", Patterns::Double(0, 10), "slope of the us-up Hugoniot");
   ph.declare_entry("Gamma0", "1.81", Patterns::Double(0, 10), "Grueneisen coefficient");
+  ph.declare_entry("Tension limit", "0", Patterns::Double(0),
+                   "largest tension (spall) [Pa]; 0: no limit");
   ph.leave_subsection();
   ph.enter_subsection("Tillotson");
   ph.declare_entry("Reference density", "0", Patterns::Double(0),
@@ -405,9 +407,10 @@ public:
     if (eos == "mie_gruneisen") {
       ph_.enter_subsection("Mie-Gruneisen");
       const double rho0 = get_real(ph_, "Reference density");
-      m.eos = std::make_shared<materials::MieGruneisen>(rho0 > 0 ? rho0 : m.density,
-                                                        get_real(ph_, "c0"), get_real(ph_, "s"),
-                                                        get_real(ph_, "Gamma0"));
+      const double limit = get_real(ph_, "Tension limit");
+      m.eos = std::make_shared<materials::MieGruneisen>(
+          rho0 > 0 ? rho0 : m.density, get_real(ph_, "c0"), get_real(ph_, "s"),
+          get_real(ph_, "Gamma0"), limit > 0 ? limit : std::numeric_limits<double>::infinity());
       ph_.leave_subsection();
     } else if (eos == "tillotson") {
       ph_.enter_subsection("Tillotson");

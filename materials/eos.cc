@@ -47,8 +47,10 @@ EosState LinearEos::evaluate(double rho, double e) const {
   return {c0_ * c0_ * (rho - rho0_), c0_};
 }
 
-MieGruneisen::MieGruneisen(double rho0, double c0, double s, double gamma0)
-    : rho0_(rho0), c0_(c0), s_(s), gamma0_(gamma0) {}
+MieGruneisen::MieGruneisen(double rho0, double c0, double s, double gamma0, double tension_limit,
+                           double floor_fraction)
+    : rho0_(rho0), c0_(c0), s_(s), gamma0_(gamma0), tension_limit_(tension_limit),
+      floor_fraction_(floor_fraction) {}
 
 EosState MieGruneisen::evaluate(double rho, double e) const {
   check_state(rho, e, "Mie-Gruneisen");
@@ -73,7 +75,9 @@ EosState MieGruneisen::evaluate(double rho, double e) const {
   const double dp_drho = (dph_dmu * (1.0 - 0.5 * gamma0_ * mu) - 0.5 * gamma0_ * p_h) / rho0_ +
                          gamma0_ * e;
   const double dp_de = gamma0_ * rho;
-  return {p, floored_sqrt(dp_drho + p / (rho * rho) * dp_de)};
+  const double c_floor = floor_fraction_ * c0_;
+  const double c2 = std::max(dp_drho + p / (rho * rho) * dp_de, c_floor * c_floor);
+  return {std::max(p, -tension_limit_), std::sqrt(c2)};
 }
 
 Tillotson::Tillotson(const Parameters& prm) : prm_(prm) {}

@@ -83,16 +83,24 @@ private:
  *   p   = p_H (1 - Gamma0 mu / 2) + Gamma0 rho e.
  * p_H is the Hugoniot in closed form; Liu & Liu and PySPH take its cubic expansion in mu,
  * rho0 c0^2 [mu + (2s - 1) mu^2 + (s - 1)(3s - 1) mu^3], lower by 0.3 % at mu = 0.1 (s = 1.8).
+ *
+ * In tension p >= -tension_limit (spall; infinite: the textbook form, which keeps pulling). The
+ * sound speed c^2 = dp/drho|_e + p/rho^2 dp/de|_rho is that of the formula before the limit (as in
+ * Tillotson), floored at floor_fraction c0: at e = 0 it is c0^2 [1 - Gamma0 mu + Gamma0 mu (1 -
+ * Gamma0 mu / 2) / (1 + mu)], which passes through zero in deep tension (iron, Gamma0 1.81: at
+ * rho = 0.587 rho0, where p = -58 GPa, far beyond any spall strength).
  */
 class MieGruneisen final : public EquationOfState {
 public:
-  MieGruneisen(double rho0, double c0, double s, double gamma0);
-  EosState evaluate(double rho, double e) const override;
-  double reference_density() const override { return rho0_; }
-  std::string name() const override { return "mie_gruneisen"; }
+ MieGruneisen(double rho0, double c0, double s, double gamma0,
+              double tension_limit = std::numeric_limits<double>::infinity(),
+              double floor_fraction = 1e-2);
+ EosState evaluate(double rho, double e) const override;
+ double reference_density() const override { return rho0_; }
+ std::string name() const override { return "mie_gruneisen"; }
 
 private:
-  double rho0_, c0_, s_, gamma0_;
+ double rho0_, c0_, s_, gamma0_, tension_limit_, floor_fraction_;
 };
 
 /**

@@ -52,6 +52,35 @@ TEST(MieGruneisen, SoundSpeedMatchesFiniteDifference) {
     }
 }
 
+TEST(MieGruneisen, TensionLimitAndSoundSpeedFloorInDeepTension) {
+  // With a spall strength of 1.2 GPa the pressure stops there; milder tension and compression
+  // are the textbook form's to the bit, and so is the sound speed (that of the formula before
+  // the limit). At e = 0, c^2 = c0^2 [1 - G mu + G mu (1 - G mu / 2) / (1 + mu)] (G = Gamma0)
+  // vanishes at rho = 0.587 rho0 and is negative beyond: floored at 0.01 c0 there.
+  const auto plain = iron();
+  const MieGruneisen spall(7850.0, 3630.0, 1.8, 1.81, 1.2e9);
+  for (double eta : {0.999, 0.9999, 1.0, 1.01, 1.3})
+    for (double e : {0.0, 1e5}) {
+      EXPECT_EQ(spall.evaluate(eta * 7850, e).p, plain.evaluate(eta * 7850, e).p) << eta;
+      EXPECT_EQ(spall.evaluate(eta * 7850, e).c, plain.evaluate(eta * 7850, e).c) << eta;
+    }
+  EXPECT_LT(plain.evaluate(0.98 * 7850, 0.0).p, -2e9); // mu = -0.02: -2.1 GPa
+  EXPECT_EQ(spall.evaluate(0.98 * 7850, 0.0).p, -1.2e9);
+  EXPECT_EQ(spall.evaluate(0.98 * 7850, 0.0).c, plain.evaluate(0.98 * 7850, 0.0).c);
+  const double G = 1.81;
+  for (double eta : {0.9, 0.7, 0.6}) {
+    const double mu = eta - 1;
+    const double c2 = 3630.0 * 3630.0 * (1 - G * mu + G * mu * (1 - G * mu / 2) / (1 + mu));
+    ASSERT_GT(c2, 0) << eta;
+    EXPECT_NEAR(plain.evaluate(eta * 7850, 0.0).c, std::sqrt(c2), 1e-9 * 3630) << eta;
+  }
+  for (double eta : {0.58, 0.5, 0.3}) {
+    const double mu = eta - 1;
+    ASSERT_LT(1 - G * mu + G * mu * (1 - G * mu / 2) / (1 + mu), 0) << eta;
+    EXPECT_DOUBLE_EQ(plain.evaluate(eta * 7850, 0.0).c, 0.01 * 3630) << eta;
+  }
+}
+
 TEST(OtherEos, ValuesAndSoundSpeeds) {
   IdealGas gas(1.4, 1.0);
   EXPECT_DOUBLE_EQ(gas.evaluate(2.0, 2.5).p, 0.4 * 2.0 * 2.5);
