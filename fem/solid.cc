@@ -752,7 +752,9 @@ template <int dim>
 FemSnapshot<dim> Solid<dim>::snapshot() const {
   FemSnapshot<dim> s{x_,     v_,         a_,       v_mid_,       volume_,  rho_, e_, p_,
                      c_,     jac_ratio_, dt_cell_, dt_cell0_,    {},       {},   {}, m_,
-                     alive_, f_ext_,     steps_,   wall_energy_, on_wall_, {},   q_};
+                     alive_, f_ext_,     steps_,   wall_energy_, on_wall_, {},   q_, {}};
+  for (const auto& f : cell_force_)
+    s.cell_force.insert(s.cell_force.end(), f.begin(), f.end());
   for (const auto* h : qp_) {
     s.qp_s.push_back(h->s);
     s.qp_eps_p.push_back(h->eps_p);
@@ -785,6 +787,7 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
   check(s.alive.size(), nc, "element flags");
   if (!s.f_ext.empty()) check(s.f_ext.size(), nn, "external forces");
   check(s.on_wall.size(), on_wall_.size(), "wall-node flags");
+  if (!s.cell_force.empty()) check(s.cell_force.size(), nc * nodes_per_cell, "element forces");
   // the same mesh: each element on the same nodes, with the same mass (a mesh of other
   // subdivisions or size can have as many nodes and elements)
   check(s.cell_nodes.size(), nc * nodes_per_cell, "element-node entries");
@@ -831,12 +834,13 @@ void Solid<dim>::restore(const FemSnapshot<dim>& s) {
     qp_[k]->eps_p = s.qp_eps_p[k];
     qp_[k]->T = s.qp_T[k];
   }
-  // each element's forces in the present state (a removal takes them off its nodes, and an
-  // element that fails in the next step gives up their work): the mesh's stress on its mesh
+  // each element's forces (a removal takes them off its nodes, and an element that fails in the
+  // next step gives up their work): as saved, or else the present stress on the present mesh
   for (std::size_t c = 0; c < nc; ++c) {
-    if (!alive_[c]) {
-      for (auto& f : cell_force_[c])
-        f = Vec<dim>::Zero();
+    if (!alive_[c] || !s.cell_force.empty()) {
+      for (int a = 0; a < nodes_per_cell; ++a)
+        cell_force_[c][a] =
+            alive_[c] ? s.cell_force[c * nodes_per_cell + std::size_t(a)] : Vec<dim>::Zero();
       continue;
     }
     std::array<Vec<dim>, nodes_per_cell> X;

@@ -109,6 +109,10 @@ struct FemSnapshot {
   std::vector<int> on_wall; ///< per wall, per node: held on that symmetry plane (1) or not (0)
   std::vector<int> cell_nodes; ///< each element's nodes in turn: a restart's mesh must be this one
   std::vector<double> q;       ///< each element's bulk viscosity in the present forces [Pa]
+  /// each element's forces on its nodes in turn (element c, node a at c 2^dim + a), as they went
+  /// into the accelerations (the hybrid step heats the elements after); empty: restore() rebuilds
+  /// them from the state (checkpoints of older formats)
+  std::vector<Vec<dim>> cell_force;
 };
 
 template <int dim>

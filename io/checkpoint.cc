@@ -18,8 +18,9 @@ namespace io {
 namespace {
 
 // -3: a ghost's source code may be negative (an image across a corner of walls, minus the walls'
-// bit mask), which a reader of -2 would take for a wall index; -2 files still read (their codes
-// are all single walls)
+// bit mask), which a reader of -2 would take for a wall index; -2 files still read (all of them
+// with single-wall codes but those written by the few builds that had corner images before the
+// format said so, which read the same way)
 constexpr const char* format_name = "impact-checkpoint-3";
 constexpr const char* format_name_before = "impact-checkpoint-2";
 
@@ -124,12 +125,16 @@ class Reader {
     throw CheckpointError(path_ + ": " + what);
   }
 
+  /// Whether the file has dataset `name` (a group/dataset path).
+  bool has(const std::string& name) const {
+    return H5Lexists(file_, name.substr(0, name.find('/')).c_str(), H5P_DEFAULT) > 0 &&
+           H5Lexists(file_, name.c_str(), H5P_DEFAULT) > 0;
+  }
+
   template <class E>
   std::vector<E> data(const std::string& name, long expected_rows = -1) {
     using L = Layout<E>;
-    if (H5Lexists(file_, name.substr(0, name.find('/')).c_str(), H5P_DEFAULT) <= 0 ||
-        H5Lexists(file_, name.c_str(), H5P_DEFAULT) <= 0)
-      fail("no dataset " + name);
+    if (!has(name)) fail("no dataset " + name);
     Handle set(H5Dopen2(file_, name.c_str(), H5P_DEFAULT), H5Dclose);
     Handle space(H5Dget_space(set), H5Sclose);
     hsize_t dims[2] = {0, 0};
@@ -376,7 +381,10 @@ Checkpoint<dim> read_checkpoint(const std::string& path) {
 }
 
 namespace {
-constexpr const char* fem_format_name = "impact-fem-checkpoint-5";
+// -6: each element's forces as they went into the accelerations (-5 files still read: their
+// forces are rebuilt from the state)
+constexpr const char* fem_format_name = "impact-fem-checkpoint-6";
+constexpr const char* fem_format_name_before = "impact-fem-checkpoint-5";
 
 /// The datasets of an FE snapshot, by name, for writing and reading alike.
 template <int dim, class Visit>
@@ -411,6 +419,7 @@ void put_fem(Writer& w, const fem::FemSnapshot<dim>& snap, const std::string& pr
   w.attribute(prefix + "wall_energy_J", snap.wall_energy);
   auto state = snap;
   fem_fields<dim>(state, [&](const std::string& name, const auto& v) { w.data(prefix + name, v); });
+  w.data(prefix + "elements/forces", snap.cell_force);
 }
 
 template <int dim>
@@ -420,6 +429,9 @@ void get_fem(Reader& rd, fem::FemSnapshot<dim>& s, const std::string& prefix) {
   fem_fields<dim>(s, [&](const std::string& name, auto& v) {
     v = rd.template data<typename std::decay_t<decltype(v)>::value_type>(prefix + name);
   });
+  // (not in impact-fem-checkpoint-5 and impact-hybrid-checkpoint-6: restore rebuilds them)
+  if (rd.has(prefix + "elements/forces"))
+    s.cell_force = rd.template data<fem::Vec<dim>>(prefix + "elements/forces");
 }
 } // namespace
 
@@ -432,7 +444,7 @@ void write_fem_checkpoint(const std::string& path, const FemCheckpoint<dim>& c) 
 template <int dim>
 FemCheckpoint<dim> read_fem_checkpoint(const std::string& path) {
   FemCheckpoint<dim> c;
-  const Header h = read_file<dim>(path, fem_format_name, nullptr, "an FE checkpoint",
+  const Header h = read_file<dim>(path, fem_format_name, fem_format_name_before, "an FE checkpoint",
                                   [&](Reader& rd) { get_fem<dim>(rd, c.state, ""); });
   take_header(c, h);
   return c;
@@ -440,7 +452,8 @@ FemCheckpoint<dim> read_fem_checkpoint(const std::string& path) {
 
 namespace {
 
-// -7: the particles' ghost codes as in impact-checkpoint-3 (-6 files still read)
+// -7: the particles' ghost codes as in impact-checkpoint-3, the mesh's element forces as in
+// impact-fem-checkpoint-6 (-6 files still read)
 constexpr const char* hybrid_format_name = "impact-hybrid-checkpoint-7";
 constexpr const char* hybrid_format_name_before = "impact-hybrid-checkpoint-6";
 // (a criterion's code is its place here: new ones go at the end, so older checkpoints still read)

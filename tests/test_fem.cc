@@ -336,28 +336,36 @@ TEST(FemSolid, TheNonFiniteGuardNamesTheFirstBadElement) {
 
 TEST(FemSolid, AnElementRemovedRightAfterARestartTakesItsRestoredForcesOffItsNodes) {
   // A copper bar 10 us into its impact (the wave half-way up), checkpointed, and restored into a
-  // fresh solid whose own forces are those of its unstressed start. Removing an element behind
-  // the wave front at once must leave the nodes the same accelerations as in the run that went on
-  // (before, the restored solid took its start's zero forces off the nodes, and its accelerations
-  // there kept the removed element's pull).
+  // fresh solid whose own forces are those of its unstressed start: with the element forces the
+  // snapshot carries, and without them (an older checkpoint's: rebuilt from the state). Removing
+  // an element behind the wave front at once must leave the nodes the same accelerations as in
+  // the run that went on (before, the restored solid took its start's zero forces off the nodes,
+  // and its accelerations there kept the removed element's pull).
   const auto copper = elastic(8930, 3940, 45e9);
   UniaxialBar run(copper, 0.1, 40, 100.0);
   double t = 0;
   run.run_to(t, 10e-6);
-  UniaxialBar restarted(copper, 0.1, 40, 100.0);
-  restarted.solid.restore(run.solid.snapshot());
+  const auto snap = run.solid.snapshot();
+  ASSERT_EQ(snap.cell_force.size(), 4 * run.solid.n_cells());
+  auto older = snap;
+  older.cell_force.clear();
+  UniaxialBar restarted(copper, 0.1, 40, 100.0), rebuilt(copper, 0.1, 40, 100.0);
+  restarted.solid.restore(snap);
+  rebuilt.solid.restore(older);
   const std::size_t c = 5; // x = 0.0125 m: stressed (the front is near x = 0.04 m)
   ASSERT_GT(std::abs(run.sigma_xx(c)), 1e8);
-  run.solid.remove_element(c);
-  restarted.solid.remove_element(c);
+  for (auto* s : {&run.solid, &restarted.solid, &rebuilt.solid})
+    s->remove_element(c);
   double scale = 0;
   for (const auto& a : run.solid.accelerations())
     scale = std::max(scale, a.norm());
   ASSERT_GT(scale, 0);
-  for (std::size_t k = 0; k < run.solid.n_nodes(); ++k)
-    EXPECT_LT((restarted.solid.accelerations()[k] - run.solid.accelerations()[k]).norm(),
+  for (std::size_t k = 0; k < run.solid.n_nodes(); ++k) {
+    EXPECT_EQ(restarted.solid.accelerations()[k], run.solid.accelerations()[k]) << "node " << k;
+    EXPECT_LT((rebuilt.solid.accelerations()[k] - run.solid.accelerations()[k]).norm(),
               1e-12 * scale)
         << "node " << k;
+  }
 }
 
 TEST(FemSolid, CopperPistonElasticPrecursorAndHel) {
