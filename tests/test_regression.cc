@@ -205,9 +205,11 @@ static void expect_penetration(const nlohmann::json& s) {
   EXPECT_LE(crater, 0.037);
   EXPECT_GE(ratio, 1.1);
   EXPECT_LE(ratio, 1.6);
-  // the projectile went through and slowed down
-  EXPECT_GT(o["projectile_residual_velocity_m_per_s"].get<double>(), 1000.0);
-  EXPECT_LT(o["projectile_residual_velocity_m_per_s"].get<double>(), 6180.0);
+  // the projectile went through and slowed down, by as much as the three methods agree on: no
+  // published figure, measured SPH 3723, ASPH 3758, hybrid 3729 m/s, asserted within 5 % of 3740
+  // (a regression bound; at 6 km/s the strength hardly enters it: a yield stress three times the
+  // aluminium's gave 3704 m/s)
+  EXPECT_NEAR(o["projectile_residual_velocity_m_per_s"].get<double>(), 3740.0, 0.05 * 3740.0);
   // no walls: momentum to round-off; energy: SPH measured 9.8e-5, ASPH 7.9e-5, hybrid 5.6e-5;
   // bound 1e-3
   EXPECT_LT(s["conservation"]["momentum_rel"].get<double>(), 1e-12);
