@@ -782,7 +782,7 @@ problems::Scene read_scene(const std::string& file, const std::vector<std::strin
           na += x * x, nb += y * y, ab += x * y;
         }
         const double cosine = ab / std::sqrt(na * nb);
-        if (std::abs(cosine) > 1e-12 && std::abs(cosine) < 1 - 1e-12) {
+        if (!sph::walls_at_right_angles(cosine) && std::abs(cosine) < 1 - 1e-12) { // not parallel
           std::ostringstream note;
           note << file << ": Wall " << a + 1 << " and Wall " << b + 1 << " meet at "
                << std::acos(-cosine) * 180 / M_PI

@@ -369,7 +369,7 @@ void ParticleSystem<dim>::make_ghosts(bool rebuild, double reach) {
     std::vector<unsigned> square(walls_.size(), 0); // the walls at right angles to wall w
     for (std::size_t a = 0; a < walls_.size(); ++a)
       for (std::size_t b = 0; b < walls_.size(); ++b)
-        if (std::abs(walls_[a].normal.dot(walls_[b].normal)) < 1e-12) square[a] |= 1u << b;
+        if (walls_at_right_angles(walls_[a].normal.dot(walls_[b].normal))) square[a] |= 1u << b;
     auto square_set = [&](unsigned set) {
       for (std::size_t w = 0; w < walls_.size(); ++w)
         if ((set & (1u << w)) && (set & ~(1u << w) & ~square[w])) return false;

@@ -68,6 +68,12 @@ struct Wall {
   Vec<dim> normal;
 };
 
+/// Whether two walls whose unit normals have this cosine meet at a right angle (to round-off):
+/// only then does their corner get the images across both (make_ghosts).
+inline bool walls_at_right_angles(double cosine) {
+  return std::abs(cosine) < 1e-12;
+}
+
 /// A part's vote for the time step, with its reason and the particle that limits it.
 struct TimeStepVote {
   double dt;
